@@ -1,0 +1,286 @@
+"""Frozen configuration: one dataclass per subsystem, composed into ``SimConfig``.
+
+Every field is typed, defaulted, and documented with its unit. Presets in ``configs/*.yaml`` override
+fields only (``load_config``); an unknown field is an error naming it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .errors import ConfigError
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    control_dt: float = 0.25
+    """[s] duration of one control step (one action)"""
+    max_substep_m: float = 0.04
+    """[m] longest robot displacement between two collision checks (no tunnelling)"""
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    radius: float = 0.25
+    """[m] radius of the cylindrical footprint (0.5 m across)"""
+    height: float = 0.3
+    """[m] height of the body (the LiDAR sits above it)"""
+    max_speed: float = 0.8
+    """[m/s] forward speed commanded by ``forward``"""
+    turn_rate: float = 1.2
+    """[rad/s] yaw rate commanded by ``turn_left`` / ``turn_right``"""
+    max_accel: float = 4.0
+    """[m/s^2] linear acceleration limit"""
+    max_yaw_accel: float = 12.0
+    """[rad/s^2] angular acceleration limit"""
+
+
+@dataclass(frozen=True)
+class SprayConfig:
+    range: float = 1.5
+    """[m] reach of the water mist, measured from the nozzle to the fire's edge"""
+    half_angle: float = math.radians(30.0)
+    """[rad] half-angle of the spray cone ahead of the robot"""
+    tank: float = 200.0
+    """[l] water tank; ``inf`` for an unlimited supply"""
+    flow: float = 1.0
+    """[l/s] water used while spraying"""
+
+
+@dataclass(frozen=True)
+class FireConfig:
+    growth_rate: float = 0.03
+    """[1/s] logistic growth rate of an unattended fire's intensity"""
+    suppression_rate: float = 0.35
+    """[1/s] intensity removed per second under full spray exposure"""
+    extinguish_threshold: float = 0.08
+    """[-] intensity below which a fire counts as dropping"""
+    sustain_steps: int = 3
+    """[steps] consecutive steps below the threshold after which the fire is out"""
+    temperature: float = 600.0
+    """[degC] flame temperature above ambient at intensity 1"""
+    height: float = 0.4
+    """[m] height of the burning object (solid, seen by LiDAR)"""
+    flame_height: float = 0.9
+    """[m] height of the flame body the cameras see"""
+    min_spawn_distance: float = 2.0
+    """[m] robot spawn must be at least this far from every fire's edge"""
+
+
+@dataclass(frozen=True)
+class SmokeConfig:
+    cell: float = 0.25
+    """[m] cell size of the smoke density grid"""
+    level: float = 1.0
+    """[-] multiplier on every map's emission (0 = no smoke; the smoke ablation)"""
+    extinction_rgb: float = 1.2
+    """[1/m] visible-light extinction per unit density"""
+    extinction_thermal: float = 0.08
+    """[1/m] long-wave-infrared extinction per unit density (LWIR sees through smoke)"""
+    temperature: float = 35.0
+    """[degC] temperature of the smoke itself"""
+    max_density: float = 3.0
+    """[-] cap on density (dense smoke saturates)"""
+    initial_steps: int = 0
+    """[steps] smoke steps run at reset so an episode can start in developed smoke"""
+
+
+@dataclass(frozen=True)
+class DoorConfig:
+    move_time: float = 1.5
+    """[s] time for a door to go from closed to open"""
+    thickness: float = 0.06
+    """[m] thickness of a door leaf"""
+    height: float = 2.0
+    """[m] height of a door leaf"""
+    behaviour: str = "map"
+    """``map`` (as each door says), ``random``, ``open`` or ``closed``: the doors ablation"""
+
+
+@dataclass(frozen=True)
+class CartConfig:
+    height: float = 0.9
+    """[m] height of a cart"""
+    clearance: float = 0.05
+    """[m] a cart waits rather than come closer than this to the robot"""
+    speed_scale: float = 1.0
+    """[-] multiplier on every cart's speed"""
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    ambient: float = 20.0
+    """[degC] temperature of walls, floor and every body without its own"""
+    wall_height: float = 2.0
+    """[m] height of walls"""
+    max_bodies_per_compound: int = 256
+    """[-] wall boxes per PyBullet compound body"""
+
+
+@dataclass(frozen=True)
+class LidarConfig:
+    beams: int = 180
+    """[-] beams over the field of view"""
+    fov: float = 2.0 * math.pi
+    """[rad] angular field of view, centred ahead"""
+    max_range: float = 8.0
+    """[m] maximum range; no return beyond"""
+    min_range: float = 0.05
+    """[m] returns closer than this are dropped"""
+    height: float = 0.35
+    """[m] scan plane height (above the robot body)"""
+    noise_std: float = 0.01
+    """[m] Gaussian range noise"""
+    dropout: float = 0.01
+    """[-] probability that a beam returns nothing (NaN)"""
+    smoke_noise_std: float = 0.0
+    """[m per unit optical depth] extra range noise in smoke (0 = LiDAR unaffected)"""
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    width: int = 96
+    """[px] RGB-D image width"""
+    height: int = 72
+    """[px] RGB-D image height"""
+    fov_deg: float = 70.0
+    """[deg] vertical field of view"""
+    near: float = 0.05
+    """[m] near clip plane"""
+    far: float = 12.0
+    """[m] far clip plane; pixels with nothing closer read ``far``"""
+    mount_x: float = 0.22
+    """[m] forward offset of the camera from the robot centre"""
+    mount_y: float = 0.0
+    """[m] leftward offset"""
+    mount_z: float = 0.45
+    """[m] height"""
+    pitch_deg: float = -8.0
+    """[deg] pitch (negative looks down)"""
+    noise_std: float = 2.0
+    """[intensity levels] Gaussian pixel noise (0-255 scale)"""
+    smoke_color: tuple[int, int, int] = (170, 170, 170)
+    """[RGB] colour light scattered by smoke tends to"""
+
+
+@dataclass(frozen=True)
+class ThermalConfig:
+    width: int = 48
+    """[px] thermal image width (lower resolution than RGB)"""
+    height: int = 36
+    """[px] thermal image height"""
+    fov_deg: float = 60.0
+    """[deg] vertical field of view"""
+    mount_x: float = 0.22
+    """[m] forward offset (same head as the RGB camera)"""
+    mount_y: float = -0.04
+    """[m] leftward offset: 4 cm to the right of the RGB camera"""
+    mount_z: float = 0.45
+    """[m] height"""
+    pitch_deg: float = -8.0
+    """[deg] pitch"""
+    far: float = 12.0
+    """[m] far plane"""
+    noise_std: float = 0.3
+    """[K] temporal noise (NETD)"""
+    blur_sigma: float = 0.7
+    """[px] optical blur"""
+    max_temperature: float = 650.0
+    """[degC] the sensor saturates here"""
+
+
+@dataclass(frozen=True)
+class OdometryConfig:
+    trans_noise: float = 0.02
+    """[m/m] std of distance error per metre travelled"""
+    rot_noise: float = 0.02
+    """[rad/rad] std of heading error per radian turned"""
+    rot_per_trans_noise: float = 0.01
+    """[rad/m] heading error per metre travelled (wheel slip)"""
+    scale_bias_std: float = 0.01
+    """[-] per-episode wheel-radius error (systematic drift)"""
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Everything the simulated building and its raw sensors need."""
+
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    spray: SprayConfig = field(default_factory=SprayConfig)
+    fire: FireConfig = field(default_factory=FireConfig)
+    smoke: SmokeConfig = field(default_factory=SmokeConfig)
+    doors: DoorConfig = field(default_factory=DoorConfig)
+    carts: CartConfig = field(default_factory=CartConfig)
+    world: WorldConfig = field(default_factory=WorldConfig)
+    lidar: LidarConfig = field(default_factory=LidarConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    thermal: ThermalConfig = field(default_factory=ThermalConfig)
+    odometry: OdometryConfig = field(default_factory=OdometryConfig)
+
+
+def override(cfg: Any, values: dict[str, Any], where: str = "config") -> Any:
+    """A copy of the frozen dataclass ``cfg`` with ``values`` (nested dicts) replacing its fields.
+
+    Raises ``ConfigError`` naming the field when a key is unknown or a value has the wrong type.
+    """
+    if not isinstance(values, dict):
+        raise ConfigError(f"{where}: expected a mapping, got {values!r}")
+    changes = {}
+    fields = {f.name: f for f in dataclasses.fields(cfg)}
+    for key, value in values.items():
+        if key not in fields:
+            raise ConfigError(f"{where}.{key}: unknown field (known: {', '.join(fields)})")
+        current = getattr(cfg, key)
+        if dataclasses.is_dataclass(current):
+            changes[key] = override(current, value, f"{where}.{key}")
+        else:
+            changes[key] = _coerce(current, value, f"{where}.{key}")
+    return dataclasses.replace(cfg, **changes)
+
+
+def _coerce(current: Any, value: Any, where: str) -> Any:
+    if isinstance(current, bool):
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}: expected true/false, got {value!r}")
+        return value
+    if isinstance(current, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where}: expected an integer, got {value!r}")
+        return value
+    if isinstance(current, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if value in ("inf", ".inf"):
+                return math.inf
+            raise ConfigError(f"{where}: expected a number, got {value!r}")
+        if math.isnan(value):
+            raise ConfigError(f"{where}: expected a number, got NaN")
+        return float(value)
+    if isinstance(current, tuple):
+        if not isinstance(value, (list, tuple)) or len(value) != len(current):
+            raise ConfigError(f"{where}: expected a list of {len(current)}, got {value!r}")
+        return tuple(type(c)(v) for c, v in zip(current, value))
+    if isinstance(current, str) and not isinstance(value, str):
+        raise ConfigError(f"{where}: expected a string, got {value!r}")
+    return value
+
+
+def load_config(path: str | Path, base: Any | None = None) -> Any:
+    """Read a YAML preset and apply it to ``base`` (default ``SimConfig()``)."""
+    import yaml
+
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: file not found")
+    with path.open() as fh:
+        data = yaml.safe_load(fh) or {}
+    return override(base if base is not None else SimConfig(), data, str(path))
+
+
+def to_dict(cfg: Any) -> dict[str, Any]:
+    """The config as plain nested dicts (for saving beside a run)."""
+    return dataclasses.asdict(cfg)
