@@ -137,15 +137,17 @@ class LidarConfig:
     """[m] Gaussian range noise"""
     dropout: float = 0.01
     """[-] probability that a beam returns nothing (NaN)"""
+    threads: int = 0
+    """[-] threads for ``rayTestBatch`` (0 = Bullet's default pool)"""
     smoke_noise_std: float = 0.0
     """[m per unit optical depth] extra range noise in smoke (0 = LiDAR unaffected)"""
 
 
 @dataclass(frozen=True)
 class CameraConfig:
-    width: int = 96
-    """[px] RGB-D image width"""
-    height: int = 72
+    width: int = 64
+    """[px] RGB-D image width (TinyRenderer costs ~0.4 us per pixel: bench_world.py)"""
+    height: int = 48
     """[px] RGB-D image height"""
     fov_deg: float = 70.0
     """[deg] vertical field of view"""
@@ -169,9 +171,9 @@ class CameraConfig:
 
 @dataclass(frozen=True)
 class ThermalConfig:
-    width: int = 48
+    width: int = 40
     """[px] thermal image width (lower resolution than RGB)"""
-    height: int = 36
+    height: int = 30
     """[px] thermal image height"""
     fov_deg: float = 60.0
     """[deg] vertical field of view"""
