@@ -16,10 +16,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
 
 from fireugv.config import SimConfig
+from fireugv.sim.bodies import new_client
 from fireugv.sim.mapfile import load_map
 from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 from fireugv.sim.world import World
@@ -31,7 +30,7 @@ class TimedClient:
     """A ``BulletClient`` stand-in that adds the time of every call to ``self.seconds``."""
 
     def __init__(self):
-        self._client = BulletClient(connection_mode=p.DIRECT)
+        self._client = new_client()
         self.seconds = 0.0
         self.calls = 0
 
@@ -65,6 +64,39 @@ def _measure(fn, client: TimedClient, n: int) -> dict:
     }
 
 
+def _bench_map(spec, cfg: SimConfig, steps: int, seed: int) -> dict:
+    client = TimedClient()
+    world = World(spec, cfg, client=client)
+    sensors = {
+        "lidar": Lidar2D(cfg.lidar), "rgbd_camera": RgbdCamera(cfg.camera),
+        "thermal_camera": ThermalCamera(cfg.thermal), "odometry": WheelOdometry(cfg.odometry),
+    }  # fmt: skip
+    world.reset(seed=seed)
+    for s in sensors.values():
+        s.reset(world)
+    actions = np.random.default_rng(seed).choice(5, size=steps, p=[0.5, 0.2, 0.2, 0.05, 0.05])
+    row = {"world_step": _measure(lambda i: world.step(int(actions[i])), client, steps)}
+    for name, s in sensors.items():
+        row[name] = _measure(lambda i, s=s: s.read(world), client, max(steps // 3, 10))
+
+    def full(i):
+        world.step(int(actions[i]))
+        for s in sensors.values():
+            s.read(world)
+
+    world.reset(seed=seed + 1)
+    for s in sensors.values():
+        s.reset(world)
+    row["step_all_sensors"] = _measure(full, client, steps)
+    t0 = time.perf_counter()
+    world.reset(seed=seed + 2)
+    row["reset_ms"] = 1e3 * (time.perf_counter() - t0)
+    row["bodies"] = world.num_bodies()
+    row["wall_boxes"] = len(spec.walls)
+    world.close()
+    return row
+
+
 def run(
     maps: str | Path = ROOT / "maps" / "test", steps: int = 300, seed: int = 0, pin: bool = True
 ) -> dict:
@@ -78,36 +110,7 @@ def run(
     rows = {}
     for path in paths:
         spec = load_map(path, cfg.robot.radius)
-        client = TimedClient()
-        world = World(spec, cfg, client=client)
-        sensors = {
-            "lidar": Lidar2D(cfg.lidar), "rgbd_camera": RgbdCamera(cfg.camera),
-            "thermal_camera": ThermalCamera(cfg.thermal), "odometry": WheelOdometry(cfg.odometry),
-        }  # fmt: skip
-        world.reset(seed=seed)
-        for s in sensors.values():
-            s.reset(world)
-        actions = np.random.default_rng(seed).choice(5, size=steps, p=[0.5, 0.2, 0.2, 0.05, 0.05])
-        row = {"world_step": _measure(lambda i: world.step(int(actions[i])), client, steps)}
-        for name, s in sensors.items():
-            row[name] = _measure(lambda i, s=s: s.read(world), client, max(steps // 3, 10))
-
-        def full(i):
-            world.step(int(actions[i]))
-            for s in sensors.values():
-                s.read(world)
-
-        world.reset(seed=seed + 1)
-        for s in sensors.values():
-            s.reset(world)
-        row["step_all_sensors"] = _measure(full, client, steps)
-        t0 = time.perf_counter()
-        world.reset(seed=seed + 2)
-        row["reset_ms"] = 1e3 * (time.perf_counter() - t0)
-        row["bodies"] = world.num_bodies()
-        row["wall_boxes"] = len(spec.walls)
-        rows[spec.name] = row
-        world.close()
+        rows[spec.name] = _bench_map(spec, cfg, steps, seed)
     keys = ["world_step", "lidar", "rgbd_camera", "thermal_camera", "odometry", "step_all_sensors"]
     mean = {
         k: {m: float(np.mean([r[k][m] for r in rows.values()])) for m in rows[next(iter(rows))][k]}

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import sys
 from collections.abc import Sequence
 
 import pybullet as p
@@ -42,3 +45,30 @@ def compound_boxes(client, boxes: Sequence[Box], height: float, rgba, chunk: int
         )  # fmt: skip
         bodies.append(client.createMultiBody(0.0, col, vis, basePosition=(0, 0, 0)))
     return bodies
+
+
+@contextlib.contextmanager
+def quiet_stdout():
+    """Silence C-level stdout (PyBullet prints ``argv[0]=`` when a client connects)."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        yield
+        return
+    sys.stdout.flush()
+    saved = os.dup(fd)
+    with open(os.devnull, "wb") as null:
+        os.dup2(null.fileno(), fd)
+    try:
+        yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+
+
+def new_client():
+    """A new ``p.DIRECT`` PyBullet client of its own."""
+    from pybullet_utils.bullet_client import BulletClient
+
+    with quiet_stdout():
+        return BulletClient(connection_mode=p.DIRECT)

@@ -155,8 +155,9 @@ class _Reader:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             self.fail(key, f"expected a finite number, got {v!r}")
         if (v <= lo if lo_open else v < lo) or v > hi:
-            lo_txt = f"> {lo:g}" if lo_open else f">= {lo:g}"
-            rng = lo_txt if hi == math.inf else f"in [{lo:g}, {hi:g}]"
+            rng = f"> {lo:g}" if lo_open else f">= {lo:g}"
+            if hi != math.inf:
+                rng += f" and <= {hi:g}"
             self.fail(key, f"expected a number {rng}, got {v!r}")
         return float(v)
 

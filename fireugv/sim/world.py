@@ -14,14 +14,13 @@ import zlib
 import cv2
 import numpy as np
 import pybullet as p
-from pybullet_utils.bullet_client import BulletClient
 
 from ..config import SimConfig
 from ..geometry import Pose2
 from ..grid import GridSpec
 from ..types import Action, GroundTruth
 from .actors import Cart, Door
-from .bodies import compound_boxes, static_box
+from .bodies import compound_boxes, new_client, static_box
 from .fire import FireModel, flame_rgba, spray_exposure
 from .mapfile import MapSpec
 from .robot import Robot
@@ -48,7 +47,7 @@ class World:
 
     def __init__(self, spec: MapSpec, cfg: SimConfig | None = None, client=None):
         self.spec, self.cfg = spec, cfg or SimConfig()
-        self.client = client if client is not None else BulletClient(connection_mode=p.DIRECT)
+        self.client = client if client is not None else new_client()
         c, wcfg = self.client, self.cfg.world
         self.kind_of: dict[int, str] = {}
         self._build_static()

@@ -1,0 +1,168 @@
+"""The ``fireugv`` command line: the only place that prints and turns errors into exit codes."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import FireUGVError
+
+EPILOG = """examples:
+  fireugv demo                                  scripted drive on a shipped test map, table + PNGs
+  fireugv maps check maps/train/*.yaml          validate maps (exit 1 and say why if any is bad)
+  fireugv maps show maps/test/ring_a.yaml --out ring.png
+  fireugv maps generate --kind rooms --seed 7 --out my_rooms.yaml
+  fireugv bench world --json out/bench_world.json
+"""
+
+
+def _map_files(paths: list[str]) -> list[Path]:
+    files: list[Path] = []
+    for p in map(Path, paths):
+        files.extend(sorted(p.glob("*.yaml")) if p.is_dir() else [p])
+    return files
+
+
+def cmd_maps_check(args) -> int:
+    from .sim.mapfile import load_map
+
+    bad = 0
+    for path in _map_files(args.files):
+        try:
+            m = load_map(path, args.robot_radius)
+        except FireUGVError as exc:
+            print(f"FAIL {exc}")
+            bad += 1
+            continue
+        x0, x1, y0, y1 = m.grid.extent
+        print(
+            f"ok   {path}: {m.geometry} map {x1 - x0:.1f} x {y1 - y0:.1f} m, {len(m.walls)} wall boxes, "
+            f"{len(m.doors)} doors, {len(m.carts)} carts, {len(m.fire_zones)} fire zones, "
+            f"{len(m.heat_sources)} heat sources"
+        )
+    return 1 if bad else 0
+
+
+def cmd_maps_show(args) -> int:
+    from .mapview import render_map
+    from .sim.mapfile import load_map
+
+    spec = load_map(args.file)
+    out = render_map(spec, args.out, title=args.title)
+    print(f"wrote {out}")
+    return 0
+
+
+def cmd_maps_generate(args) -> int:
+    from .sim.mapfile import load_map
+    from .sim.mapgen import generate, write_map
+
+    data = generate(args.kind, args.seed)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_map(data, out)
+    spec = load_map(out)  # what we write must load
+    x0, x1, y0, y1 = spec.grid.extent
+    print(f"wrote {out}: {args.kind} seed {args.seed}, {x1 - x0:.1f} x {y1 - y0:.1f} m")
+    if args.png:
+        from .mapview import render_map
+
+        print(f"wrote {render_map(spec, args.png)}")
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from tqdm import tqdm
+
+    from .demo import run
+
+    with tqdm(total=args.steps, desc="scripted drive", unit="step") as bar:
+        s = run(args.map, steps=args.steps, seed=args.seed, out=args.out, progress=bar)
+    print()
+    print("| " + " | ".join(k for k in s if k != "pngs") + " |")
+    print("|" + "---|" * (len(s) - ("pngs" in s)))
+    print("| " + " | ".join(str(v) for k, v in s.items() if k != "pngs") + " |")
+    for png in s.get("pngs", []):
+        print(f"wrote {png}")
+    return 0
+
+
+def cmd_bench(args) -> int:
+    import runpy
+
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / f"bench_{args.name}.py"
+    if not script.is_file():
+        raise FireUGVError(
+            f"{script}: benchmark not found (benchmarks live in the source checkout)"
+        )
+    sys.argv = [str(script), *args.rest]
+    runpy.run_path(str(script), run_name="__main__")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="fireugv",
+        description="Train and evaluate a firefighting ground robot in a simulated PyBullet building.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    maps = sub.add_parser("maps", help="check, show and generate map files").add_subparsers(
+        dest="maps_cmd", required=True
+    )
+    p = maps.add_parser("check", help="validate map files; exit 1 and print why when one is bad")
+    p.add_argument("files", nargs="+", help="map YAMLs or folders of them")
+    p.add_argument(
+        "--robot-radius", type=float, default=0.25, help="[m] robot radius for free space"
+    )
+    p.set_defaults(fn=cmd_maps_check)
+    p = maps.add_parser(
+        "show", help="render a map to PNG (walls, doors, cart paths, fire zones, heat sources)"
+    )
+    p.add_argument("file")
+    p.add_argument("--out", required=True, help="PNG to write")
+    p.add_argument("--title")
+    p.set_defaults(fn=cmd_maps_show)
+    p = maps.add_parser("generate", help="write a new procedural layout")
+    p.add_argument(
+        "--kind",
+        required=True,
+        help="corridor, rooms, l_corridor, hall, storage, ... (see maps/README.md)",
+    )
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True, help="YAML to write")
+    p.add_argument("--png", help="also render it here")
+    p.set_defaults(fn=cmd_maps_generate)
+
+    default_map = Path(__file__).resolve().parents[1] / "maps" / "test"
+    p = sub.add_parser("demo", help="scripted drive with every sensor on one map: table and PNGs")
+    p.add_argument("--map", default=str(next(iter(sorted(default_map.glob("*.yaml"))), default_map)),
+                   help="map YAML (default: the first shipped test map)")  # fmt: skip
+    p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", default="out/demo", help="folder for trajectory.png and frames.png")
+    p.set_defaults(fn=cmd_demo)
+
+    p = sub.add_parser(
+        "bench", help="run a benchmark from benchmarks/ (e.g. `fireugv bench world --json x.json`)"
+    )
+    p.add_argument("name", help="world")
+    p.add_argument("rest", nargs=argparse.REMAINDER, help="arguments for the benchmark")
+    p.set_defaults(fn=cmd_bench)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.fn(args) or 0)
+    except FireUGVError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

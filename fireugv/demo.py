@@ -1,0 +1,117 @@
+"""A scripted drive: the main job until the learned agent exists.
+
+A reactive driver that uses only raw sensors: it wanders with LiDAR obstacle avoidance, turns toward
+the hottest thermal pixel over a threshold, drives up to it and sprays when the LiDAR says it is
+within reach. It exercises the whole simulated building and every sensor in one episode.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .config import SimConfig
+from .sim.mapfile import load_map
+from .sim.sensors import Lidar2D, LidarScan, RgbdCamera, ThermalCamera, ThermalFrame, WheelOdometry
+from .sim.world import World
+from .types import Action
+
+HOT_C = 150.0  # [degC] thermal pixels above this are taken for fire
+SPRAY_AT = 1.3  # [m] LiDAR range at which the driver sprays
+BLOCKED_AT = 0.55  # [m] LiDAR range ahead at which the driver turns away
+
+
+@dataclass
+class ScriptedDriver:
+    """Wander, home in on heat, spray. ``act(scan, thermal)`` -> action."""
+
+    rng: np.random.Generator
+    turn_left: int = 0
+
+    def act(self, scan: LidarScan, thermal: ThermalFrame | None) -> int:
+        r = np.where(np.isfinite(scan.ranges_m), scan.ranges_m, scan.max_range)
+        r = np.nan_to_num(r, nan=scan.max_range)
+        a = scan.angles_rad
+
+        def ahead(half):
+            sel = np.abs(a) <= half
+            return float(r[sel].min()) if sel.any() else scan.max_range
+
+        if thermal is not None and thermal.temperature_c.max() > HOT_C:
+            col = int(np.argmax(thermal.temperature_c.max(axis=0)))
+            k = thermal.intrinsics
+            bearing = -math.atan((col + 0.5 - k[0, 2]) / k[0, 0])
+            if abs(bearing) > math.radians(8):
+                return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+            if ahead(math.radians(10)) <= SPRAY_AT:
+                return int(Action.SPRAY)
+        if self.turn_left:
+            self.turn_left -= 1
+            return int(Action.TURN_LEFT)
+        if ahead(math.radians(30)) < BLOCKED_AT:
+            left = r[(a > 0.3) & (a < 1.5)].mean()
+            right = r[(a < -0.3) & (a > -1.5)].mean()
+            return int(Action.TURN_LEFT if left >= right else Action.TURN_RIGHT)
+        if self.rng.random() < 0.03:
+            self.turn_left = int(self.rng.integers(2, 8))
+        return int(Action.FORWARD)
+
+
+def run(
+    map_path: str | Path,
+    steps: int = 300,
+    seed: int = 0,
+    out: str | Path | None = None,
+    progress=None,
+) -> dict:
+    """Drive one episode; return its summary (and write PNGs into ``out`` when given)."""
+    cfg = SimConfig()
+    spec = load_map(map_path, cfg.robot.radius)
+    world = World(spec, cfg)
+    lidar, camera = Lidar2D(cfg.lidar), RgbdCamera(cfg.camera)
+    thermal, odom = ThermalCamera(cfg.thermal), WheelOdometry(cfg.odometry)
+    truth = world.reset(seed=seed)
+    for s in (lidar, camera, thermal, odom):
+        s.reset(world)
+    driver = ScriptedDriver(np.random.default_rng(seed))
+    path_true, path_odom = [truth.robot_pose.as_array()[:2]], [np.zeros(2)]
+    start = truth.robot_pose
+    collisions = extinguished = sprays = 0
+    frame = heat = None
+    for _ in range(steps):
+        scan, heat = lidar.read(world), thermal.read(world)
+        truth = world.step(driver.act(scan, heat))
+        reading = odom.read(world)
+        collisions += truth.collided
+        extinguished += truth.extinguished
+        sprays += truth.spraying
+        path_true.append(truth.robot_pose.as_array()[:2])
+        path_odom.append(start.compose(reading.pose).as_array()[:2])
+        if progress is not None:
+            progress.update(1)
+        if truth.fires.n_burning == 0:
+            break
+    frame = camera.read(world)
+    drift = float(np.hypot(*(path_true[-1] - path_odom[-1])))
+    travelled = float(np.sum(np.hypot(*np.diff(np.array(path_true), axis=0).T)))
+    summary = {
+        "map": spec.name, "seed": seed, "steps": truth.step, "fires": len(truth.fires.radius),
+        "extinguished": extinguished, "collisions": collisions, "spray_steps": sprays,
+        "water_used_l": round(truth.water_used, 2), "distance_m": round(travelled, 2),
+        "odometry_drift_m": round(drift, 3),
+    }  # fmt: skip
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        from .frameview import render_frames
+        from .mapview import render_map
+
+        render_map(spec, out / "trajectory.png", title=f"{spec.name}: scripted drive, seed {seed}",
+                   trajectories={"true": np.array(path_true), "wheel odometry": np.array(path_odom)})  # fmt: skip
+        render_frames(frame, heat, out / "frames.png")
+        summary["pngs"] = [str(out / "trajectory.png"), str(out / "frames.png")]
+    world.close()
+    return summary
