@@ -205,6 +205,8 @@ class RgbdCamera:
             .reshape(c.height, c.width, 4)[..., :3]
             .astype(np.float32)
         )
+        glow = world.glow[np.clip(seg + 1, 0, len(world.glow) - 1)]
+        rgb = np.where(glow[..., :1] >= 0, glow, rgb)  # flames emit light: no shading
         k = world.cfg.smoke.extinction_rgb
         if k > 0 and world.smoke.density.any():
             tau = np.exp(-k * self.cam.smoke_integral(world, eye, world.robot.pose.yaw, depth))[

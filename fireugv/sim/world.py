@@ -66,6 +66,8 @@ class World:
         self.smoke = self._build_smoke()
         self._exclusion = self._actor_exclusion()
         self.temperature = np.full(64, wcfg.ambient, dtype=np.float32)  # [degC] by body id + 1
+        # [0-255 RGB] colour of self-luminous bodies (burning flames) by body id + 1; -1 = lit normally
+        self.glow = np.full((64, 3), -1.0, dtype=np.float32)
         for body, t in self._heat_temps.items():
             self._set_temperature(body, t)
         self._root = np.random.SeedSequence(0)
@@ -140,6 +142,9 @@ class World:
             grown = np.full(2 * (body + 1), self.cfg.world.ambient, dtype=np.float32)
             grown[: len(self.temperature)] = self.temperature
             self.temperature = grown
+            glow = np.full((len(grown), 3), -1.0, dtype=np.float32)
+            glow[: len(self.glow)] = self.glow
+            self.glow = glow
         self.temperature[body + 1] = t
 
     # ---------------------------------------------------------------- episodes
@@ -201,6 +206,7 @@ class World:
         for body in self.fire_bodies:
             self.client.removeBody(body)
             self.temperature[body + 1] = self.cfg.world.ambient
+            self.glow[body + 1] = -1.0
             self.kind_of.pop(body, None)
         self.fires.reset(position, radius, intensity)
         self.fire_bodies, self._flame_rgba = [], []
@@ -302,6 +308,7 @@ class World:
                 self._flame_rgba[i] = rgba
             hot = amb + f.intensity[i] * self.cfg.fire.temperature if f.burning[i] else amb + 15.0
             self._set_temperature(body, hot)
+            self.glow[body + 1] = np.array(rgba[:3]) * 255.0 if f.burning[i] else -1.0
 
     def _snapshot(
         self, collided: bool, kind: str | None, extinguished: int, spraying: bool

@@ -1,0 +1,47 @@
+"""CLI smoke tests with tiny budgets."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import DATA, corridor
+from fireugv.cli import main
+
+
+def test_help_explains_every_command():
+    for argv in (["--help"], ["maps", "--help"], ["maps", "check", "--help"], ["demo", "--help"], ["bench", "--help"]):
+        out = subprocess.run([sys.executable, "-m", "fireugv.cli", *argv], capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr
+        assert "usage: fireugv" in out.stdout
+
+
+def test_maps_check_good_and_bad(tmp_path, capsys):
+    good = DATA / "box_room.yaml"
+    bad = tmp_path / "bad.yaml"
+    data = corridor(spawn_zones=[{"center": [1.5, 1.5], "size": [1.0, -1.0]}])
+    bad.write_text(yaml.safe_dump(data))
+    assert main(["maps", "check", str(good)]) == 0
+    assert "ok" in capsys.readouterr().out
+    assert main(["maps", "check", str(good), str(bad)]) == 1
+    out = capsys.readouterr().out
+    assert f"FAIL {bad}: spawn_zones[0].size: expected sizes > 0" in out
+
+
+def test_maps_check_missing_file_names_it(tmp_path, capsys):
+    assert main(["maps", "check", str(tmp_path / "missing.yaml")]) == 1
+    assert "missing.yaml: file not found" in capsys.readouterr().out
+
+
+def test_demo_runs_and_writes_pngs(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "demo"
+    assert main(["demo", "--map", str(DATA / "box_room.yaml"), "--steps", "30", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "| map | seed | steps |" in text
+    for name in ("trajectory.png", "frames.png"):
+        png = out / name
+        assert png.stat().st_size > 5000 and png.read_bytes()[:4] == b"\x89PNG"
