@@ -97,8 +97,56 @@ def _bench_map(spec, cfg: SimConfig, steps: int, seed: int) -> dict:
     return row
 
 
+def synthetic_floor_plan(n: int, res: float, seed: int = 0) -> np.ndarray:
+    """A ROS-style (254 free, 0 wall) ``n x n`` image: a grid of rooms with doorways and clutter."""
+    rng = np.random.default_rng(seed)
+    img = np.full((n, n), 254, np.uint8)
+    wall = max(2, int(0.15 / res))
+    room = int(5.0 / res)
+    door = int(1.0 / res)
+    for k in range(0, n, room):
+        img[k : k + wall, :] = 0
+        img[:, k : k + wall] = 0
+        for j in range(0, n, room):
+            o = int(rng.integers(wall, max(wall + 1, room - door - wall)))
+            img[k : k + wall, j + o : j + o + door] = 254
+            img[j + o : j + o + door, k : k + wall] = 254
+    img[:wall], img[-wall:], img[:, :wall], img[:, -wall:] = 0, 0, 0, 0
+    for _ in range(n // 20):  # furniture
+        r, c = rng.integers(0, n - 40, 2)
+        img[r : r + int(rng.integers(5, 40)), c : c + int(rng.integers(5, 40))] = 0
+    return img
+
+
+def bench_ros_map(n: int, res: float, tmp: Path) -> dict:
+    """Load a bare ROS map of ``n x n`` pixels and build its world: times and box count."""
+    import cv2
+    import yaml
+
+    cv2.imwrite(str(tmp / f"plan_{n}.pgm"), synthetic_floor_plan(n, res))
+    (tmp / f"plan_{n}.yaml").write_text(yaml.safe_dump(
+        {"image": f"plan_{n}.pgm", "resolution": res, "origin": [0.0, 0.0, 0.0], "negate": 0,
+         "occupied_thresh": 0.65, "free_thresh": 0.196}))  # fmt: skip
+    t0 = time.perf_counter()
+    spec = load_map(tmp / f"plan_{n}.yaml")
+    t1 = time.perf_counter()
+    world = World(spec)
+    t2 = time.perf_counter()
+    world.reset(seed=0)
+    t3 = time.perf_counter()
+    world.close()
+    return {
+        "pixels": f"{n}x{n}", "resolution": res, "size_m": n * res, "occupied_cells": int(spec.occupancy.sum()),
+        "wall_boxes": len(spec.walls), "load_s": t1 - t0, "build_world_s": t2 - t1, "reset_s": t3 - t2,
+    }  # fmt: skip
+
+
 def run(
-    maps: str | Path = ROOT / "maps" / "test", steps: int = 300, seed: int = 0, pin: bool = True
+    maps: str | Path = ROOT / "maps" / "test",
+    steps: int = 300,
+    seed: int = 0,
+    pin: bool = True,
+    ros_maps: tuple = ((1000, 0.05), (3000, 0.02)),
 ) -> dict:
     """Benchmark every map in ``maps`` (a folder or one YAML); returns rows per map and their mean."""
     if pin and hasattr(os, "sched_setaffinity"):
@@ -116,7 +164,12 @@ def run(
         k: {m: float(np.mean([r[k][m] for r in rows.values()])) for m in rows[next(iter(rows))][k]}
         for k in keys
     }
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ros = [bench_ros_map(n, res, Path(tmp)) for n, res in ros_maps]
     return {
+        "ros_maps": ros,
         "maps": str(maps), "steps": steps, "cores": 1 if pin else os.cpu_count(),
         "cpu": platform.processor() or platform.machine(), "per_map": rows, "mean": mean,
         "camera": f"{cfg.camera.width}x{cfg.camera.height}", "thermal": f"{cfg.thermal.width}x{cfg.thermal.height}",
@@ -139,6 +192,12 @@ def table(result: dict) -> str:
     full = result["mean"]["step_all_sensors"]["ms"]
     lines.append("")
     lines.append(f"step with every sensor: {1e3 / full:.0f} steps/s on one core")
+    lines += ["", "Bare ROS map_server maps (synthetic floor plans):", "",
+              "| image | m/px | size | occupied cells | wall boxes | load_map s | build world s | reset s |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
+    for r in result["ros_maps"]:
+        lines.append(f"| {r['pixels']} | {r['resolution']} | {r['size_m']:.0f} m | {r['occupied_cells']} | "
+                     f"{r['wall_boxes']} | {r['load_s']:.2f} | {r['build_world_s']:.2f} | {r['reset_s']:.3f} |")  # fmt: skip
     return "\n".join(lines)
 
 

@@ -117,8 +117,6 @@ class WorldConfig:
     """[degC] temperature of walls, floor and every body without its own"""
     wall_height: float = 2.0
     """[m] height of walls"""
-    max_bodies_per_compound: int = 256
-    """[-] wall boxes per PyBullet compound body"""
 
 
 @dataclass(frozen=True)

@@ -256,3 +256,16 @@ def test_ground_truth_is_separate_and_true_occupancy_has_actors():
     with pytest.raises(dataclasses.FrozenInstanceError):
         t.step = 3
     w.close()
+
+
+def test_every_wall_box_is_solid_beyond_pybullets_compound_limit():
+    """PyBullet keeps only 16 children per shape array: a map of 60 boxes must still have 60 solid ones."""
+    pillars = [{"center": [0.6 + 0.15 * i, 2.5], "size": [0.08, 0.3]} for i in range(60)]
+    w = World(make_map(corridor(walls=corridor()["walls"] + pillars)))
+    w.reset(seed=0)
+    assert len(w.spec.walls) == 64
+    starts = [(p["center"][0], p["center"][1], 3.0) for p in pillars]
+    ends = [(p["center"][0], p["center"][1], 0.5) for p in pillars]
+    hits = w.client.rayTestBatch(starts, ends)
+    assert all(h[0] in w.wall_bodies for h in hits)
+    w.close()

@@ -26,11 +26,16 @@ def static_box(
     return client.createMultiBody(0.0, col, vis, basePosition=pos, baseOrientation=yaw_quat(yaw))
 
 
-def compound_boxes(client, boxes: Sequence[Box], height: float, rgba, chunk: int) -> list[int]:
-    """Static bodies holding ``boxes`` (standing on the floor, ``height`` tall), ``chunk`` per body."""
+# PyBullet keeps at most 16 children of a createCollisionShapeArray / createVisualShapeArray: more
+# are silently dropped (collision) or crash the process (visual). Measured with pybullet 3.2.7.
+MAX_COMPOUND = 16
+
+
+def compound_boxes(client, boxes: Sequence[Box], height: float, rgba) -> list[int]:
+    """Static bodies holding ``boxes`` (standing on the floor, ``height`` tall), 16 per body."""
     bodies = []
-    for start in range(0, len(boxes), chunk):
-        part = boxes[start : start + chunk]
+    for start in range(0, len(boxes), MAX_COMPOUND):
+        part = boxes[start : start + MAX_COMPOUND]
         halves = [(b.w / 2, b.h / 2, height / 2) for b in part]
         frames = [(b.cx, b.cy, height / 2) for b in part]
         quats = [yaw_quat(b.yaw) for b in part]

@@ -32,7 +32,9 @@ log = logging.getLogger(__name__)
 WALL_RGBA = (0.78, 0.76, 0.72, 1.0)
 FLOOR_RGBA = (0.45, 0.43, 0.40, 1.0)
 HEAT_RGBA = {"radiator": (0.92, 0.92, 0.90, 1.0), "machinery": (0.35, 0.42, 0.50, 1.0)}
-SMOKE_WALL_FRACTION = 0.5  # a smoke cell is solid when more than this share of it is wall
+SMOKE_WALL_FRACTION = 0.5
+MAX_DRAWS = 200  # rejection-sampling tries for fire and spawn placement
+FIRE_GAP = 0.5  # [m] least distance between two fires' edges  # a smoke cell is solid when more than this share of it is wall
 
 
 class World:
@@ -64,7 +66,7 @@ class World:
         self._shape_cache: dict[int, tuple[int, int]] = {}
         self._flame_rgba: list[tuple] = []
         self.smoke = self._build_smoke()
-        self._exclusion = self._actor_exclusion()
+        self._fire_cells, self._spawn_cells = self._candidate_cells(self._actor_exclusion())
         self.temperature = np.full(64, wcfg.ambient, dtype=np.float32)  # [degC] by body id + 1
         # [0-255 RGB] colour of self-luminous bodies (burning flames) by body id + 1; -1 = lit normally
         self.glow = np.full((64, 3), -1.0, dtype=np.float32)
@@ -87,9 +89,7 @@ class World:
             Box(xmin - t / 2, cy, t, sy), Box(xmax + t / 2, cy, t, sy),
         ]  # fmt: skip
         boxes = list(spec.walls) + rim
-        self.wall_bodies = compound_boxes(
-            c, boxes, w.wall_height, WALL_RGBA, w.max_bodies_per_compound
-        )
+        self.wall_bodies = compound_boxes(c, boxes, w.wall_height, WALL_RGBA)
         for b in self.wall_bodies:
             self.kind_of[b] = "wall"
         self._heat_temps: dict[int, float] = {}
@@ -124,6 +124,16 @@ class World:
             s = 2.2 * d.spec.width
             boxes.append(Box(d.spec.cx, d.spec.cy, s, s, d.spec.yaw))
         return rasterize_boxes(boxes, self.spec.grid)
+
+    def _candidate_cells(self, exclusion: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
+        """Flat cell indices fires (per zone) and spawns draw from: the map's masks less ``exclusion``
+        (kept where that would leave nothing)."""
+
+        def pick(mask):
+            cells = np.flatnonzero(mask & ~exclusion)
+            return cells if len(cells) else np.flatnonzero(mask)
+
+        return [pick(m) for m in self.spec.fire_masks], pick(self.spec.spawn_mask)
 
     def _fire_shapes(self, radius: float) -> tuple[int, int]:
         key = int(round(radius / 0.05))
@@ -176,30 +186,30 @@ class World:
         return self._truth
 
     def _place_fires(self, rng: np.random.Generator) -> None:
+        """Draw the episode's fires uniformly from the zones' cells (by area), apart from each other."""
         spec = self.spec
         lo, hi = spec.fire_count
         n = int(rng.integers(lo, hi + 1))
-        weights = np.array([m.sum() for m in spec.fire_masks], dtype=np.float64)
+        weights = np.array([len(c) for c in self._fire_cells], dtype=np.float64)
         pos, rad, inten = [], [], []
         for _ in range(n):
             zi = int(rng.choice(len(weights), p=weights / weights.sum()))
-            zone, mask = spec.fire_zones[zi], spec.fire_masks[zi]
+            zone, cells = spec.fire_zones[zi], self._fire_cells[zi]
             r = float(rng.uniform(*zone.radius))
-            ok = mask & ~self._exclusion
-            if pos:
-                xs, ys = spec.grid.cell_centers()
-                for (px, py), pr in zip(pos, rad):
-                    ok &= np.hypot(xs[None, :] - px, ys[:, None] - py) > pr + r + 0.5
-            if not ok.any():
-                log.debug("%s: fire %d placed ignoring cart/door exclusion", spec.name, len(pos))
-                ok = mask
-            cells = np.argwhere(ok)
-            rc = cells[int(rng.integers(len(cells)))]
-            xy = spec.grid.cell_to_world(rc) + rng.uniform(-0.5, 0.5, 2) * spec.grid.resolution
-            pos.append(tuple(xy))
+            for _ in range(MAX_DRAWS):  # rejection keeps the draw uniform over the allowed cells
+                xy = self._cell_point(cells, rng)
+                if all(np.hypot(*(xy - q)) > qr + r + FIRE_GAP for q, qr in zip(pos, rad)):
+                    break
+            pos.append(xy)
             rad.append(r)
             inten.append(float(rng.uniform(*zone.intensity)))
-        self.set_fires(np.array(pos), np.array(rad), np.array(inten))
+        self.set_fires(np.array(pos).reshape(-1, 2), np.array(rad), np.array(inten))
+
+    def _cell_point(self, cells: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """A uniform point in a uniformly drawn cell of ``cells`` (flat indices)."""
+        g = self.spec.grid
+        rc = np.array(np.unravel_index(cells[int(rng.integers(len(cells)))], g.shape))
+        return g.cell_to_world(rc) + rng.uniform(-0.5, 0.5, 2) * g.resolution
 
     def set_fires(self, position: np.ndarray, radius: np.ndarray, intensity: np.ndarray) -> None:
         """Replace the episode's fires: (n, 2) [m], (n,) [m], (n,) [-]. For scenarios and tests."""
@@ -223,25 +233,21 @@ class World:
             self._truth = self._snapshot(False, None, 0, False)
 
     def _spawn_pose(self, rng: np.random.Generator) -> Pose2:
-        spec, f = self.spec, self.fires
-        xs, ys = spec.grid.cell_centers()
-        far = np.ones(spec.grid.shape, dtype=bool)
-        for (px, py), pr in zip(f.position, f.radius):
-            far &= (
-                np.hypot(xs[None, :] - px, ys[:, None] - py) - pr
-                >= self.cfg.fire.min_spawn_distance
-            )
-        for ok in (
-            spec.spawn_mask & far & ~self._exclusion,
-            spec.spawn_mask & ~self._exclusion,
-            spec.spawn_mask,
-        ):
-            if ok.any():
+        """A spawn cell at least ``min_spawn_distance`` from every fire's edge (the farthest of the
+        draws where none is), heading from the zone or uniform."""
+        f, best, best_d = self.fires, None, -np.inf
+        for _ in range(MAX_DRAWS):
+            xy = self.spec.grid.cell_to_world(
+                np.array(np.unravel_index(self._spawn_cells[int(rng.integers(len(self._spawn_cells)))],
+                                          self.spec.grid.shape)))  # fmt: skip
+            d = np.min(np.hypot(*(f.position - xy).T) - f.radius) if len(f.radius) else np.inf
+            if d > best_d:
+                best, best_d = xy, d
+            if d >= self.cfg.fire.min_spawn_distance:
                 break
-        cells = np.argwhere(ok)
-        x, y = spec.grid.cell_to_world(cells[int(rng.integers(len(cells)))])
+        x, y = best
         yaw = float(rng.uniform(-math.pi, math.pi))
-        for z in spec.spawn_zones:
+        for z in self.spec.spawn_zones:
             if z.yaw is not None and abs(x - z.cx) <= z.w / 2 and abs(y - z.cy) <= z.h / 2:
                 yaw = z.yaw
         return Pose2(float(x), float(y), yaw)
