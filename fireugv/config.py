@@ -196,9 +196,9 @@ class ThermalConfig:
 @dataclass(frozen=True)
 class OdometryConfig:
     trans_noise: float = 0.02
-    """[m/m] std of distance error per metre travelled"""
+    """[-] std of each step's distance error, relative to the distance"""
     rot_noise: float = 0.02
-    """[rad/rad] std of heading error per radian turned"""
+    """[-] std of each step's heading error, relative to the angle turned"""
     rot_per_trans_noise: float = 0.01
     """[rad/m] heading error per metre travelled (wheel slip)"""
     scale_bias_std: float = 0.01

@@ -277,10 +277,7 @@ class WheelOdometry:
         self._last_true = true
         trans = math.hypot(d.x, d.y)
         n = self.rng.normal(0.0, 1.0, 3)
-        k = (
-            self._scale
-            + c.trans_noise * n[0] / math.sqrt(max(trans, 1e-3)) * min(trans, 1.0) ** 0.5
-        )
+        k = self._scale + c.trans_noise * n[0]
         dyaw = d.yaw * (1.0 + c.rot_noise * n[1]) + c.rot_per_trans_noise * trans * n[2]
         delta = Pose2(d.x * k, d.y * k, dyaw)
         self.pose = self.pose.compose(delta)
