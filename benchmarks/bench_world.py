@@ -192,6 +192,8 @@ def table(result: dict) -> str:
     full = result["mean"]["step_all_sensors"]["ms"]
     lines.append("")
     lines.append(f"step with every sensor: {1e3 / full:.0f} steps/s on one core")
+    if not result["ros_maps"]:
+        return "\n".join(lines)
     lines += ["", "Bare ROS map_server maps (synthetic floor plans):", "",
               "| image | m/px | size | occupied cells | wall boxes | load_map s | build world s | reset s |",
               "|---|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
@@ -209,8 +211,11 @@ def main(argv=None) -> None:
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path, help="also write the numbers here")
+    ap.add_argument("--all-cores", action="store_true", help="do not pin the process to one core")
+    ap.add_argument("--no-ros", action="store_true", help="skip the large ROS map loads")
     args = ap.parse_args(argv)
-    result = run(args.maps, args.steps, args.seed)
+    ros = () if args.no_ros else ((1000, 0.05), (3000, 0.02))
+    result = run(args.maps, args.steps, args.seed, pin=not args.all_cores, ros_maps=ros)
     print(table(result))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

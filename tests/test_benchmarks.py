@@ -1,0 +1,27 @@
+"""Benchmarks run end to end on tiny budgets (numbers are not asserted: these machines are noisy)."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from conftest import DATA, ROOT
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+
+def test_bench_world_runs_small(tmp_path):
+    import bench_world
+
+    res = bench_world.run(maps=DATA / "box_room.yaml", steps=12, pin=False, ros_maps=((200, 0.05),))
+    row = res["per_map"]["box_room"]
+    for part in ("world_step", "lidar", "rgbd_camera", "thermal_camera", "odometry", "step_all_sensors"):
+        assert row[part]["ms"] > 0
+    assert row["lidar"]["pybullet_calls"] == 1.0, "one rayTestBatch per scan"
+    assert row["rgbd_camera"]["pybullet_calls"] == 1.0, "one render per frame"
+    assert row["step_all_sensors"]["overhead"] >= 1.0
+    assert res["ros_maps"][0]["wall_boxes"] > 0
+    assert "| world_step |" in bench_world.table(res)
+    out = tmp_path / "b.json"
+    bench_world.main(["--maps", str(DATA / "box_room.yaml"), "--steps", "6", "--json", str(out), "--all-cores", "--no-ros"])
+    assert json.loads(out.read_text())["steps"] == 6
