@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
 from conftest import corridor, make_map
+
 from fireugv.config import SimConfig
 from fireugv.geometry import Pose2
 from fireugv.sim.world import World
@@ -233,7 +233,7 @@ def test_thousand_resets_do_not_leak():
     static = w.num_bodies() - len(w.truth().fires.radius)
     rss = psutil.Process().memory_info().rss
     counts = set()
-    for i in range(1000):
+    for _ in range(1000):
         t = w.reset()
         w.step(Action.FORWARD)
         counts.add(w.num_bodies() - len(t.fires.radius))
