@@ -7,8 +7,8 @@ import sys
 
 import pytest
 import yaml
-
 from conftest import DATA, corridor
+
 from fireugv.cli import main
 
 

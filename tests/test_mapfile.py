@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
-import cv2
 import yaml
-
 from conftest import DATA, corridor, make_map
+
 from fireugv.errors import MapError
 from fireugv.sim.mapfile import load_map
 from fireugv.sim.walls import merge_cells

@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 import pytest
-
 from conftest import corridor, make_map
-from fireugv.config import CameraConfig, LidarConfig, OdometryConfig, SimConfig, ThermalConfig
+
+from fireugv.config import CameraConfig, LidarConfig, OdometryConfig, ThermalConfig
 from fireugv.geometry import Pose2
 from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 from fireugv.sim.world import World
