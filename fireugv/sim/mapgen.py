@@ -1,0 +1,157 @@
+"""Procedural map layouts: ``generate(kind, seed)`` -> a map dict; ``write_map`` -> readable YAML.
+
+Every kind is a function in ``layouts.py`` that lays out rooms, corridors and halls from
+``numpy.random.default_rng(seed)`` alone (same seed, same map; another seed, another layout);
+``floorplan.Plan`` finishes them all the same way: walls round the free space, doors, carts, fire
+zones far from the spawn zones, heat sources (one beside the first fire), smoke. Every map is 10 to
+30 m across, closed, and passes ``mapfile.load_map``.
+
+The kinds are grouped by the set they ship in: the test kinds' topologies (cycles of passages) are
+found in no train kind, so a test result measures generalisation to new layouts, not to new seeds of
+seen ones. ``maps/README.md`` shows one of each.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from ..errors import FireUGVError
+from .layouts import LAYOUTS
+from .mapfile import MapSpec
+
+TRAIN_KINDS = ("corridor", "rooms", "l_corridor", "hall", "storage")
+VAL_KINDS = ("cross", "z_corridor", "twin_halls")
+TEST_KINDS = ("ring", "t_junction", "office", "warehouse", "u_corridor")
+KINDS = TRAIN_KINDS + VAL_KINDS + TEST_KINDS
+
+
+class GenerateError(FireUGVError, ValueError):
+    """``generate`` was asked for a kind it does not know, or given a bad seed."""
+
+
+# ROS map_server pixel values (trinary, negate 0): occupied, free, unknown
+ROS_OCCUPIED, ROS_FREE, ROS_UNKNOWN = 0, 254, 205
+
+
+def generate(kind: str, seed: int, name: str | None = None) -> dict:
+    """A new layout of ``kind`` as a map dict (the format of ``maps/README.md``).
+
+    Parameters
+    ----------
+    kind : one of ``KINDS``.
+    seed : seeds ``numpy.random.default_rng``; the only source of randomness.
+    name : the map's ``name`` (default ``"<kind>_<seed>"``).
+
+    Raises
+    ------
+    GenerateError (a ValueError) : for an unknown kind, naming the known ones, or a bad seed.
+    """
+    if kind not in LAYOUTS:
+        raise GenerateError(f"unknown map kind {kind!r}: expected one of {', '.join(KINDS)}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise GenerateError(f"seed: expected an integer >= 0, got {seed!r}")
+    plan = LAYOUTS[kind](np.random.default_rng(int(seed)))
+    return plan.to_map(name or f"{kind}_{seed}", kind, int(seed))
+
+
+class _Flow(list):
+    """A list written on one line: ``[x, y]``."""
+
+
+class _FlowMap(dict):
+    """A mapping written on one line: ``{center: [x, y], size: [w, h]}``."""
+
+
+def _dumper():
+    import yaml
+
+    class Dumper(yaml.SafeDumper):
+        pass
+
+    Dumper.add_representer(
+        _Flow, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", v, flow_style=True)
+    )
+    Dumper.add_representer(
+        _FlowMap,
+        lambda d, v: d.represent_mapping("tag:yaml.org,2002:map", v.items(), flow_style=True),
+    )
+    return Dumper
+
+
+def _styled(v, depth: int = 0):
+    """Top level and ``smoke`` in block style; list items and number lists on one line each."""
+    if isinstance(v, dict):
+        items = {k: _styled(x, depth + 1) for k, x in v.items()}
+        return _FlowMap(items) if depth >= 2 else items
+    if isinstance(v, list):
+        items = [_styled(x, depth + 1) for x in v]
+        flat = all(not isinstance(x, dict) for x in v)
+        return _Flow(items) if flat else items
+    return v
+
+
+def write_map(data: dict, path: str | Path) -> Path:
+    """Write a map dict as YAML: one line per wall, door, cart and zone, lengths in mm precision.
+
+    A header comment says how the map was made (``kind`` and ``seed`` keys, when present).
+    """
+    import yaml
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    body = yaml.dump(
+        _styled(data), Dumper=_dumper(), sort_keys=False, width=10_000, allow_unicode=True
+    )
+    head = f"# {data.get('name', path.stem)}: a fireugv map (format: maps/README.md)\n"
+    if "kind" in data and "seed" in data:
+        head += (
+            f"# made by fireugv.sim.mapgen.generate({data['kind']!r}, {data['seed']}); "
+            "the shipped sets: python maps/generate_sets.py\n"
+        )
+    path.write_text(head + body)
+    return path
+
+
+def ros_image(spec: MapSpec) -> np.ndarray:
+    """(rows, cols) uint8 ROS ``map_server`` image of ``spec``'s static occupancy, row 0 at the top.
+
+    Walls and heat sources are occupied (0), the floor of the building the robot's spawn area
+    belongs to is free (254), the rest (outside the building, enclosed voids) unknown (205), as a
+    SLAM map leaves what it never saw.
+    """
+    floor = (~spec.occupancy).astype(np.uint8)
+    _, labels = cv2.connectedComponents(floor, connectivity=4)
+    inside = np.isin(labels, np.unique(labels[spec.spawn_mask])) & ~spec.occupancy
+    img = np.full(spec.grid.shape, ROS_UNKNOWN, dtype=np.uint8)
+    img[inside] = ROS_FREE
+    img[spec.occupancy] = ROS_OCCUPIED
+    return np.ascontiguousarray(np.flipud(img))
+
+
+def write_ros_map(spec: MapSpec, path: str | Path) -> Path:
+    """Write ``spec`` as a bare ROS ``map_server`` map: ``path`` (YAML) and a PGM beside it.
+
+    Only the ROS keys are written (no semantic layers), so loading it exercises the defaults:
+    spawn and fire zones anywhere in the largest connected free region, unknown pixels as walls.
+    """
+    import yaml
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    image = path.with_suffix(".pgm")
+    if not cv2.imwrite(str(image), ros_image(spec)):
+        raise OSError(f"{image}: could not write the image")
+    meta = {
+        "image": image.name,
+        "resolution": spec.grid.resolution,
+        "origin": _Flow([round(spec.grid.origin_x, 3), round(spec.grid.origin_y, 3), 0.0]),
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+        "mode": "trinary",
+    }
+    path.write_text(yaml.dump(meta, Dumper=_dumper(), sort_keys=False))
+    return path
