@@ -19,9 +19,11 @@ from .sim.sensors import Lidar2D, LidarScan, RgbdCamera, ThermalCamera, ThermalF
 from .sim.world import World
 from .types import Action
 
-HOT_C = 150.0  # [degC] thermal pixels above this are taken for fire
+HOT_C = 100.0  # [degC] thermal pixels above this are taken for fire (radiators fool it: no fusion)
+AIM_TOL = math.radians(12)  # [rad] the driver sprays or drives on when the heat is this close ahead
 SPRAY_AT = 1.3  # [m] LiDAR range at which the driver sprays
-BLOCKED_AT = 0.55  # [m] LiDAR range ahead at which the driver turns away
+BLOCKED_AT = 0.6  # [m] the driver turns away from anything this close in its swept path
+ROBOT_HALF_WIDTH = 0.25  # [m]
 
 
 @dataclass
@@ -29,7 +31,8 @@ class ScriptedDriver:
     """Wander, home in on heat, spray. ``act(scan, thermal)`` -> action."""
 
     rng: np.random.Generator
-    turn_left: int = 0
+    turn_action: int = int(Action.TURN_LEFT)
+    turn_steps: int = 0
 
     def act(self, scan: LidarScan, thermal: ThermalFrame | None) -> int:
         r = np.where(np.isfinite(scan.ranges_m), scan.ranges_m, scan.max_range)
@@ -44,19 +47,26 @@ class ScriptedDriver:
             col = int(np.argmax(thermal.temperature_c.max(axis=0)))
             k = thermal.intrinsics
             bearing = -math.atan((col + 0.5 - k[0, 2]) / k[0, 0])
-            if abs(bearing) > math.radians(8):
+            if abs(bearing) > AIM_TOL:
                 return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
-            if ahead(math.radians(10)) <= SPRAY_AT:
+            if ahead(AIM_TOL) <= SPRAY_AT:
                 return int(Action.SPRAY)
-        if self.turn_left:
-            self.turn_left -= 1
-            return int(Action.TURN_LEFT)
-        if ahead(math.radians(30)) < BLOCKED_AT:
+            if ahead(math.radians(30)) > BLOCKED_AT:
+                return int(Action.FORWARD)
+        if self.turn_steps:
+            self.turn_steps -= 1
+            return self.turn_action
+        fwd, side = r * np.cos(a), np.abs(r * np.sin(a))
+        in_path = (fwd > 0) & (side < ROBOT_HALF_WIDTH + 0.08) & (fwd < BLOCKED_AT)
+        if in_path.any():  # commit to a turn toward the more open side
             left = r[(a > 0.3) & (a < 1.5)].mean()
             right = r[(a < -0.3) & (a > -1.5)].mean()
-            return int(Action.TURN_LEFT if left >= right else Action.TURN_RIGHT)
+            self.turn_action = int(Action.TURN_LEFT if left >= right else Action.TURN_RIGHT)
+            self.turn_steps = int(self.rng.integers(2, 6))
+            return self.turn_action
         if self.rng.random() < 0.03:
-            self.turn_left = int(self.rng.integers(2, 8))
+            self.turn_action = int(self.rng.choice([Action.TURN_LEFT, Action.TURN_RIGHT]))
+            self.turn_steps = int(self.rng.integers(2, 8))
         return int(Action.FORWARD)
 
 
@@ -77,12 +87,14 @@ def run(
     for s in (lidar, camera, thermal, odom):
         s.reset(world)
     driver = ScriptedDriver(np.random.default_rng(seed))
-    path_true, path_odom = [truth.robot_pose.as_array()[:2]], [np.zeros(2)]
     start = truth.robot_pose
+    path_true, path_odom = [start.as_array()[:2]], [start.as_array()[:2]]
     collisions = extinguished = sprays = 0
-    frame = heat = None
+    frame = shown = None  # the picture kept is the hottest view of the episode
     for _ in range(steps):
         scan, heat = lidar.read(world), thermal.read(world)
+        if shown is None or heat.temperature_c.max() > shown.temperature_c.max() + 1.0:
+            frame, shown = camera.read(world), heat
         truth = world.step(driver.act(scan, heat))
         reading = odom.read(world)
         collisions += truth.collided
@@ -94,7 +106,6 @@ def run(
             progress.update(1)
         if truth.fires.n_burning == 0:
             break
-    frame = camera.read(world)
     drift = float(np.hypot(*(path_true[-1] - path_odom[-1])))
     travelled = float(np.sum(np.hypot(*np.diff(np.array(path_true), axis=0).T)))
     summary = {
@@ -111,7 +122,7 @@ def run(
 
         render_map(spec, out / "trajectory.png", title=f"{spec.name}: scripted drive, seed {seed}",
                    trajectories={"true": np.array(path_true), "wheel odometry": np.array(path_odom)})  # fmt: skip
-        render_frames(frame, heat, out / "frames.png")
+        render_frames(frame, shown, out / "frames.png", title="hottest view of the episode")
         summary["pngs"] = [str(out / "trajectory.png"), str(out / "frames.png")]
     world.close()
     return summary

@@ -45,3 +45,30 @@ def test_demo_runs_and_writes_pngs(tmp_path, capsys):
     for name in ("trajectory.png", "frames.png"):
         png = out / name
         assert png.stat().st_size > 5000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_scripted_driver_puts_out_a_fire_in_view():
+    import numpy as np
+
+    from conftest import make_map
+    from fireugv.config import SimConfig
+    from fireugv.demo import ScriptedDriver
+    from fireugv.geometry import Pose2
+    from fireugv.sim.sensors import Lidar2D, ThermalCamera
+    from fireugv.sim.world import World
+
+    cfg = SimConfig()
+    w = World(make_map(corridor()), cfg)
+    w.reset(seed=0)
+    w.set_fires(np.array([[8.0, 1.5]]), np.array([0.3]), np.array([0.6]))
+    w.place_robot(Pose2(2.0, 1.2, 0.3))
+    lidar, thermal = Lidar2D(cfg.lidar), ThermalCamera(cfg.thermal)
+    lidar.reset(w)
+    thermal.reset(w)
+    driver = ScriptedDriver(np.random.default_rng(0))
+    for _ in range(120):
+        t = w.step(driver.act(lidar.read(w), thermal.read(w)))
+        if t.fires.n_burning == 0:
+            break
+    assert t.fires.n_burning == 0 and t.step < 120
+    w.close()

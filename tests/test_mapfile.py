@@ -164,3 +164,45 @@ def test_merge_cells_exact_and_few_on_large_plan():
         cover[r0:r1, c0:c1] += 1
     assert (cover == img).all(), "exact cover without overlap"
     assert len(rects) < 400
+
+
+GAP_WALLS = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 3]}]
+
+
+def test_doors_must_close_a_gap_of_their_width():
+    ok = {"center": [5, 1.5], "yaw": 1.5708, "width": 0.9}
+    assert make_map(corridor(walls=GAP_WALLS, doors=[ok])).doors[0].width == 0.9
+    fails(corridor(walls=GAP_WALLS, doors=[dict(ok, center=[3, 1.5])]), "doors[0].width", ["walls at both ends"])
+    fails(corridor(walls=GAP_WALLS, doors=[dict(ok, center=[5, 0.6])]), "doors[0].center", ["overlaps a wall"])
+    # a slide door needs its pocket on +yaw; a hinge door needs floor to swing over
+    walls = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 2.2]}]
+    fails(corridor(walls=walls, doors=[dict(ok, width=0.85)]), "doors[0].yaw", ["wall pocket"])
+    assert make_map(corridor(walls=GAP_WALLS, doors=[dict(ok, kind="hinge")]))
+    cramped = corridor(walls=GAP_WALLS + [{"from": [3.5, 1.0], "to": [4.5, 1.0]}], doors=[dict(ok, kind="hinge")])
+    fails(cramped, "doors[0].yaw", ["swing"])
+
+
+def test_ros_fields_checked(tmp_path):
+    _write_pgm(tmp_path / "m.pgm", _floor_plan())
+    base = {"image": "m.pgm", "resolution": 0.05, "origin": [0, 0, 0]}
+    fails(dict(base, origin=[0, 0, 0.3]), "origin", ["yaw 0"], base_dir=tmp_path)
+    fails(dict(base, negate=2), "negate", ["0 or 1"], base_dir=tmp_path)
+    fails(dict(base, free_thresh=0.7), "free_thresh", ["< occupied_thresh"], base_dir=tmp_path)
+    fails(corridor(negate=0), "negate", ["only for `image` maps"])
+    fails(corridor(bounds=[0, 0, 5, 3]), "bounds", ["outside the bounds"])
+
+
+def test_ros_modes_unknown_pixels(tmp_path):
+    img = _floor_plan()
+    img[20:60, 20:60] = 205  # trinary unknown (occupancy 0.2 .. 0.65)
+    _write_pgm(tmp_path / "m.pgm", img)
+    base = {"image": "m.pgm", "resolution": 0.05, "origin": [0, 0, 0]}
+    (r, c), _ = make_map(base, base_dir=tmp_path).grid.world_to_cell(np.array([2.0, 10.0 - 2.0]))
+    assert make_map(base, base_dir=tmp_path).occupancy[r, c], "trinary: unknown is wall"
+    assert not make_map(dict(base, unknown="free"), base_dir=tmp_path).occupancy[r, c]
+    assert not make_map(dict(base, mode="scale"), base_dir=tmp_path).occupancy[r, c], "scale: intermediate, not unknown"
+    raw = np.where(_floor_plan() == 0, 100, 0).astype(np.uint8)
+    raw[20:60, 20:60] = 255  # raw: > 100 is unknown
+    _write_pgm(tmp_path / "raw.pgm", raw)
+    m = make_map(dict(base, image="raw.pgm", mode="raw"), base_dir=tmp_path)
+    assert m.occupancy[r, c] and m.occupancy[0, 0] and not m.occupancy[100, 50]

@@ -70,7 +70,7 @@ def test_camera_one_render_gives_rgb_depth_segmentation(world):
     h, w = f.depth_m.shape
     assert f.rgb.shape == (h, w, 3) and f.rgb.dtype == np.uint8
     assert f.depth_m[h // 2, w // 2] == pytest.approx(BOX[1] - 5.0 - 0.22, abs=0.03)
-    assert set(np.unique(f.segmentation)) <= set(world.wall_bodies) | {world.floor, -1}
+    assert set(np.unique(f.segmentation)) <= set(world.wall_bodies) | {world.floor, world.ceiling, -1}
     assert world.wall_bodies[0] in set(np.unique(f.segmentation))
 
 

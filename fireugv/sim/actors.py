@@ -16,11 +16,8 @@ from .mapfile import CartSpec, DoorSpec
 
 
 class Door:
-    """A door leaf. ``open_frac`` 0 is closed (leaf across the gap), 1 fully open.
-
-    ``slide`` doors move along their axis into the wall; ``hinge`` doors swing 90 degrees about the
-    end at ``center - width/2 * axis``.
-    """
+    """A door leaf. ``open_frac`` 0 is closed (leaf across the gap), 1 fully open
+    (``DoorSpec.leaf_pose`` has the geometry)."""
 
     def __init__(self, client, spec: DoorSpec, cfg: DoorConfig):
         self.client, self.spec, self.cfg = client, spec, cfg
@@ -71,13 +68,7 @@ class Door:
 
     def leaf_pose(self, frac: float) -> tuple[float, float, float]:
         """(x, y, yaw) of the leaf centre at open fraction ``frac``."""
-        s = self.spec
-        ax, ay = math.cos(s.yaw), math.sin(s.yaw)
-        if s.kind == "slide":
-            return (s.cx + frac * s.width * ax, s.cy + frac * s.width * ay, s.yaw)
-        hx, hy = s.cx - s.width / 2 * ax, s.cy - s.width / 2 * ay
-        ang = s.yaw + frac * math.pi / 2
-        return (hx + s.width / 2 * math.cos(ang), hy + s.width / 2 * math.sin(ang), ang)
+        return self.spec.leaf_pose(frac)
 
     def _place(self, frac: float) -> None:
         x, y, yaw = self.leaf_pose(frac)

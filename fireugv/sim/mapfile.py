@@ -47,6 +47,19 @@ class DoorSpec:
     phase: float  # [s] schedule offset
     toggle_rate: float  # [1/s] random mode: mean state changes per second
 
+    def leaf_pose(self, frac: float) -> tuple[float, float, float]:
+        """(x, y, yaw) of the leaf centre at open fraction ``frac`` (0 closed, 1 open).
+
+        ``slide`` leaves move along their axis (+yaw) into a wall pocket; ``hinge`` leaves swing
+        90 degrees counter-clockwise about the end at ``center - width/2 * axis``.
+        """
+        ax, ay = math.cos(self.yaw), math.sin(self.yaw)
+        if self.kind == "slide":
+            return (self.cx + frac * self.width * ax, self.cy + frac * self.width * ay, self.yaw)
+        hx, hy = self.cx - self.width / 2 * ax, self.cy - self.width / 2 * ay
+        ang = self.yaw + frac * math.pi / 2
+        return (hx + self.width / 2 * math.cos(ang), hy + self.width / 2 * math.sin(ang), ang)
+
 
 @dataclass(frozen=True)
 class CartSpec:
@@ -251,7 +264,7 @@ def parse_map(data: Any, source: str, base_dir: Path, robot_radius: float = 0.25
     heat = tuple(_heat_source(top, w, d, grid) for w, d in top.items("heat_sources"))
     if heat:
         occupancy = occupancy | rasterize_boxes([Box(h.cx, h.cy, h.w, h.h) for h in heat], grid)
-    doors = tuple(_door(top, w, d, grid) for w, d in top.items("doors"))
+    doors = tuple(_door(top, w, d, grid, occupancy) for w, d in top.items("doors"))
     blocked = occupancy.copy()
     closed = [d for d in doors if d.mode == "closed"]
     if closed:
@@ -280,7 +293,8 @@ def parse_map(data: Any, source: str, base_dir: Path, robot_radius: float = 0.25
             if not cells.any():
                 top.fail(
                     f"spawn_zones[{i}]",
-                    f"zone lies inside a wall: no cell with {robot_radius:g} m clearance for the robot",
+                    f"zone lies inside a wall: no cell with {robot_radius + CLEARANCE_MARGIN:g} m "
+                    "clearance for the robot",
                 )
             spawn_mask |= cells
     else:
@@ -358,7 +372,9 @@ def _image_geometry(top: _Reader, base_dir: Path):
     if img.dtype != np.uint8:
         img = (img.astype(np.float64) * 255.0 / max(np.iinfo(img.dtype).max, 1)).astype(np.uint8)
     res = top.number("resolution", lo=MIN_RES, hi=MAX_RES)
-    ox, oy, _ = top.vector("origin", 3)
+    ox, oy, oyaw = top.vector("origin", 3)
+    if oyaw != 0:
+        top.fail("origin", f"expected yaw 0 (rotated map images are not supported), got {oyaw:g}")
     negate = top.integer("negate", 0)
     if negate not in (0, 1):
         top.fail("negate", f"expected 0 or 1, got {negate!r}")
@@ -366,16 +382,26 @@ def _image_geometry(top: _Reader, base_dir: Path):
     free_t = top.number("free_thresh", 0.196, 0.0, 1.0)
     if free_t >= occ_t:
         top.fail("free_thresh", f"expected < occupied_thresh ({occ_t:g}), got {free_t:g}")
-    top.choice("mode", ("trinary", "scale", "raw"), "trinary")
+    mode = top.choice("mode", ("trinary", "scale", "raw"), "trinary")
     unknown = top.choice("unknown", ("wall", "free"), "wall")
     if top.has("bounds"):
         top.fail("bounds", "only for `walls` maps: an image map's bounds are its image")
-    p = img.astype(np.float32) / 255.0
-    occ_prob = p if negate else 1.0 - p
-    occ_prob = np.flipud(occ_prob)  # image row 0 is the top (largest y)
-    occupied = occ_prob > occ_t
+    img = np.flipud(img)  # image row 0 is the top (largest y)
+    if mode == "raw":  # pixel values are occupancy percentages; above 100 means unknown
+        occ_prob = img.astype(np.float32) / 100.0
+        unknown_px = img > 100
+    else:
+        p = img.astype(np.float32) / 255.0
+        occ_prob = p if negate else 1.0 - p
+        # trinary: between the thresholds is unknown; scale: an intermediate (free) occupancy
+        unknown_px = (
+            (occ_prob >= free_t) & (occ_prob <= occ_t)
+            if mode == "trinary"
+            else np.zeros_like(p, bool)
+        )
+    occupied = (occ_prob > occ_t) & ~unknown_px
     if unknown == "wall":
-        occupied |= occ_prob >= free_t
+        occupied |= unknown_px
     grid = GridSpec(ox, oy, res, img.shape[1], img.shape[0])
     return grid, np.ascontiguousarray(occupied), cells_to_boxes(occupied, grid)
 
@@ -409,8 +435,15 @@ def _wall_geometry(top: _Reader):
             )
     else:
         (xmin, ymin), (xmax, ymax) = corners.min(0) - 2 * res, corners.max(0) + 2 * res
-    if top.has("origin") or top.has("image"):
-        top.fail("origin", "only for `image` maps")
+    for key in ("origin", "negate", "occupied_thresh", "free_thresh", "mode", "unknown"):
+        if top.has(key):
+            top.fail(key, "only for `image` maps (ROS map_server fields)")
+    outside = corners[(corners[:, 0] < xmin - 1e-6) | (corners[:, 0] > xmax + 1e-6)
+                      | (corners[:, 1] < ymin - 1e-6) | (corners[:, 1] > ymax + 1e-6)]  # fmt: skip
+    if len(outside):
+        top.fail(
+            "bounds", f"walls extend outside the bounds (a corner at {tuple(outside[0].round(3))})"
+        )
     grid = GridSpec.covering(xmin, ymin, xmax, ymax, res)
     return grid, rasterize_boxes(walls, grid), walls
 
@@ -457,20 +490,66 @@ def _heat_source(top, where, d, grid) -> HeatSourceSpec:
     )
 
 
-def _door(top, where, d, grid) -> DoorSpec:
+def _door(top, where, d, grid, occupancy) -> DoorSpec:
     keys = {"center", "yaw", "width", "kind", "mode", "period", "open_time", "phase", "toggle_rate"}
     r = top.sub(where, d, keys)
     cx, cy = r.vector("center", 2)
     _inside(r, "center", grid, [(cx, cy)])
     period = r.number("period", 20.0, 0.0, lo_open=True)
     open_time = r.number("open_time", period / 2, 0.0, period)
-    return DoorSpec(
+    door = DoorSpec(
         cx, cy, r.number("yaw", 0.0), r.number("width", 0.9, 0.0, 5.0, lo_open=True),
         kind=r.choice("kind", ("slide", "hinge"), "slide"),
         mode=r.choice("mode", ("schedule", "random", "open", "closed"), "schedule"),
         period=period, open_time=open_time, phase=r.number("phase", 0.0),
         toggle_rate=r.number("toggle_rate", 0.05, 0.0),
     )  # fmt: skip
+    _check_door_fits(r, door, grid, occupancy)
+    return door
+
+
+def _leaf_points(door: DoorSpec, frac: float, inset: float) -> np.ndarray:
+    """(k, 2) points along the leaf's centre line at ``frac``, ``inset`` [m] short of each end."""
+    x, y, yaw = door.leaf_pose(frac)
+    t = np.linspace(-door.width / 2 + inset, door.width / 2 - inset, 9)
+    return np.stack([x + t * math.cos(yaw), y + t * math.sin(yaw)], axis=1)
+
+
+def _check_door_fits(r: _Reader, door: DoorSpec, grid: GridSpec, occupancy: np.ndarray) -> None:
+    """A door closes a gap of its width: free where the closed leaf stands, walls at both ends,
+    a wall pocket to slide into (slide) or free floor to swing over (hinge)."""
+
+    def occupied(pts, grow=0):
+        rc, inside = grid.world_to_cell(pts)
+        occ = np.zeros(len(pts), dtype=bool)
+        for dr in range(-grow, grow + 1):
+            for dc in range(-grow, grow + 1):
+                rr = np.clip(rc[:, 0] + dr, 0, grid.height - 1)
+                cc = np.clip(rc[:, 1] + dc, 0, grid.width - 1)
+                occ |= occupancy[rr, cc]
+        return occ | ~inside
+
+    ax = np.array([math.cos(door.yaw), math.sin(door.yaw)])
+    inset = 0.1 + 2 * grid.resolution  # leaves may overlap the gap's edges; rasters are a cell coarse
+    if occupied(_leaf_points(door, 0.0, inset)).any():
+        r.fail("center", "the closed leaf overlaps a wall: expected the door in a gap of its width")
+    ends = np.array([door.cx, door.cy]) + np.outer([-1, 1], ax) * (door.width / 2 + 0.06)
+    if not occupied(ends, grow=2).all():
+        r.fail(
+            "width",
+            f"expected walls at both ends of the {door.width:g} m leaf (a gap of its width)",
+        )
+    if door.kind == "slide" and occupied(_leaf_points(door, 1.0, 0.1)).mean() < 0.75:
+        r.fail(
+            "yaw", "a slide door opens along +yaw into a wall pocket of its width: no wall there"
+        )
+    if door.kind == "hinge" and (
+        occupied(_leaf_points(door, 0.5, 0.15)).any()
+        or occupied(_leaf_points(door, 1.0, 0.15)).any()
+    ):
+        r.fail(
+            "yaw", "a hinge door swings counter-clockwise about its -yaw end: no free floor there"
+        )
 
 
 def _cart(top, where, d, grid, clearance) -> CartSpec:

@@ -31,6 +31,7 @@ log = logging.getLogger(__name__)
 
 WALL_RGBA = (0.78, 0.76, 0.72, 1.0)
 FLOOR_RGBA = (0.45, 0.43, 0.40, 1.0)
+CEILING_RGBA = (0.85, 0.85, 0.83, 1.0)
 HEAT_RGBA = {"radiator": (0.92, 0.92, 0.90, 1.0), "machinery": (0.35, 0.42, 0.50, 1.0)}
 SMOKE_WALL_FRACTION = 0.5
 MAX_DRAWS = 200  # rejection-sampling tries for fire and spawn placement
@@ -80,9 +81,9 @@ class World:
         c, spec, w = self.client, self.spec, self.cfg.world
         xmin, xmax, ymin, ymax = spec.grid.extent
         cx, cy, sx, sy = (xmin + xmax) / 2, (ymin + ymax) / 2, xmax - xmin, ymax - ymin
-        self.floor = static_box(
-            c, (sx / 2 + 1, sy / 2 + 1, 0.01), (cx, cy, -0.01), 0.0, FLOOR_RGBA, False
-        )
+        half = (sx / 2 + 1, sy / 2 + 1, 0.01)
+        self.floor = static_box(c, half, (cx, cy, -0.01), 0.0, FLOOR_RGBA, False)
+        self.ceiling = static_box(c, half, (cx, cy, w.wall_height + 0.01), 0.0, CEILING_RGBA, False)
         t = 0.2  # boundary walls just outside the map keep the robot in it
         rim = [
             Box(cx, ymin - t / 2, sx + 2 * t, t), Box(cx, ymax + t / 2, sx + 2 * t, t),
