@@ -206,6 +206,36 @@ class OdometryConfig:
 
 
 @dataclass(frozen=True)
+class MappingConfig:
+    """SLAM: kiss-icp scan-to-map odometry and the log-odds occupancy grid (``fireugv.mapping``)."""
+
+    pose: str = "kiss_icp"
+    """``kiss_icp`` (estimated) or ``ground_truth`` (the labelled oracle ablation)"""
+    cell: float = 0.1
+    """[m] occupancy / heat grid cell"""
+    size: float = 64.0
+    """[m] side of the square belief grids, centred on the robot's start"""
+    voxel_size: float = 0.25
+    """[m] kiss-icp voxel size (0.2-0.3 m best on the Intel Research Lab log; 0.05 m worst)"""
+    max_range: float = 8.0
+    """[m] kiss-icp max range (the LiDAR's)"""
+    min_range: float = 0.1
+    """[m] kiss-icp min range"""
+    initial_threshold: float = 0.5
+    """[m] kiss-icp adaptive threshold start (0.5 helped on 2D logs)"""
+    min_motion_th: float = 0.01
+    """[m] kiss-icp minimum motion for the adaptive threshold"""
+    l_occ: float = 0.85
+    """[-] log-odds added at a beam's end point"""
+    l_free: float = -0.4
+    """[-] log-odds added along a beam"""
+    l_min: float = -2.0
+    """[-] clamp: a free cell turns occupied again after a few hits"""
+    l_max: float = 3.5
+    """[-] clamp: a ghost (cart gone) clears after a few see-through scans"""
+
+
+@dataclass(frozen=True)
 class SimConfig:
     """Everything the simulated building and its raw sensors need."""
 
