@@ -236,6 +236,56 @@ class MappingConfig:
 
 
 @dataclass(frozen=True)
+class PerceptionConfig:
+    """RGB-thermal fire detection and the world-frame heat grid (``fireugv.perception``)."""
+
+    mode: str = "fused"
+    """``fused``, ``thermal_only``, ``rgb_only`` or ``none`` (the fusion ablations)"""
+    hot_c: float = 110.0
+    """[degC] temperature at which the thermal cue reaches 0.5"""
+    hot_scale_c: float = 12.0
+    """[degC] width of the thermal cue's logistic"""
+    contrast_c: float = 25.0
+    """[degC] local contrast over the surrounding median at which the contrast cue reaches 0.5"""
+    flame_hue_max: float = 50.0
+    """[deg] flame colours have hue in [0, this]"""
+    flame_sat_min: float = 0.55
+    """[-] ... saturation above this"""
+    flame_val_min: float = 0.6
+    """[-] ... and value above this"""
+    visibility_sat: float = 0.12
+    """[-] local saturation below which a pixel is washed out (smoke): the colour cue abstains"""
+    fused_hot_c: float = 160.0
+    """[degC] where colour abstains (smoke), fused needs this much heat (radiators stay below)"""
+    threshold: float = 0.5
+    """[-] a pixel is a detection above this fire probability"""
+    max_range: float = 8.0
+    """[m] pixels farther than this do not update the heat grid"""
+    l_hit: float = 1.2
+    """[-] heat-grid log-odds per frame at a cell seen as fire with probability 1"""
+    l_miss: float = -0.6
+    """[-] heat-grid log-odds per frame at a cell seen as not fire"""
+    l_min: float = -2.0
+    """[-] clamp (an extinguished fire fades within a few frames)"""
+    l_max: float = 4.0
+    """[-] clamp (a seen fire is remembered while out of view)"""
+
+
+@dataclass(frozen=True)
+class ObservationConfig:
+    """The egocentric observation (``fireugv.observation``)."""
+
+    size: int = 64
+    """[cells] side of the square ego crops"""
+    cell: float = 0.125
+    """[m] cell of the crops: 64 x 0.125 m = an 8 m window, 4 m ahead of the robot"""
+    border_heat: bool = True
+    """project remembered heat outside the window onto its border along its bearing"""
+    heat_threshold: float = 0.5
+    """[-] heat-grid probability above which a cell outside the window shows on the border"""
+
+
+@dataclass(frozen=True)
 class SimConfig:
     """Everything the simulated building and its raw sensors need."""
 
