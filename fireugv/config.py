@@ -210,7 +210,8 @@ class MappingConfig:
     """SLAM: kiss-icp scan-to-map odometry and the log-odds occupancy grid (``fireugv.mapping``)."""
 
     pose: str = "kiss_icp"
-    """``kiss_icp`` (estimated) or ``ground_truth`` (the labelled oracle ablation)"""
+    """``kiss_icp`` (estimated), ``ground_truth`` (the labelled oracle ablation) or ``wheel_odometry``
+    (the drifting baseline)"""
     cell: float = 0.1
     """[m] occupancy / heat grid cell"""
     size: float = 64.0
@@ -225,6 +226,12 @@ class MappingConfig:
     """[m] kiss-icp adaptive threshold start (0.5 helped on 2D logs)"""
     min_motion_th: float = 0.01
     """[m] kiss-icp minimum motion for the adaptive threshold"""
+    max_points_per_voxel: int = 20
+    """[-] kiss-icp local-map points kept per voxel"""
+    icp_threads: int = 1
+    """[-] kiss-icp threads (1: one core per environment; 0 = all cores)"""
+    min_points: int = 20
+    """[-] a scan with fewer finite returns is not registered: the pose follows wheel odometry"""
     l_occ: float = 0.85
     """[-] log-odds added at a beam's end point"""
     l_free: float = -0.4
@@ -241,8 +248,8 @@ class PerceptionConfig:
 
     mode: str = "fused"
     """``fused``, ``thermal_only``, ``rgb_only`` or ``none`` (the fusion ablations)"""
-    hot_c: float = 110.0
-    """[degC] temperature at which the thermal cue reaches 0.5"""
+    hot_c: float = 55.0
+    """[degC] temperature at which the thermal cue reaches 0.5 (low, to keep weak fires in smoke)"""
     hot_scale_c: float = 12.0
     """[degC] width of the thermal cue's logistic"""
     contrast_c: float = 25.0
@@ -255,7 +262,7 @@ class PerceptionConfig:
     """[-] ... and value above this"""
     visibility_sat: float = 0.12
     """[-] local saturation below which a pixel is washed out (smoke): the colour cue abstains"""
-    fused_hot_c: float = 160.0
+    fused_hot_c: float = 130.0
     """[degC] where colour abstains (smoke), fused needs this much heat (radiators stay below)"""
     threshold: float = 0.5
     """[-] a pixel is a detection above this fire probability"""

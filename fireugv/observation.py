@@ -1,0 +1,96 @@
+"""The egocentric observation: heading-up crops of the occupancy and heat grids, plus velocities.
+
+Crop pixel ``(row, col)`` of a ``size x size`` crop with cell ``c`` sits at robot-frame
+``x = (size/2 - row - 0.5) c`` (ahead) and ``y = (size/2 - col - 0.5) c`` (left): the robot is at
+the centre facing the top. Heat believed outside the window is drawn on the window's border along
+its bearing, so the agent keeps a direction to remembered fires.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .config import ObservationConfig
+from .geometry import Pose2
+from .grid import GridSpec
+
+UNKNOWN = 128  # occupancy value of never-seen cells (and of everything beyond the grid)
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    """occupancy, heat : (size, size) uint8 heading-up crops; velocity : (2,) float32 [m/s, rad/s]."""
+
+    occupancy: np.ndarray
+    heat: np.ndarray
+    velocity: np.ndarray
+
+    def as_dict(self) -> dict[str, np.ndarray]:
+        return {"occupancy": self.occupancy, "heat": self.heat, "velocity": self.velocity}
+
+
+class ObservationBuilder:
+    """Builds ``Observation``s from the belief grids and the estimated pose."""
+
+    def __init__(self, cfg: ObservationConfig):
+        self.cfg = cfg
+        n = cfg.size
+        # border pixels and their bearings from the centre [rad], for remembered heat
+        ring = np.zeros((n, n), dtype=bool)
+        ring[0, :] = ring[-1, :] = ring[:, 0] = ring[:, -1] = True
+        self._ring = np.argwhere(ring)
+        fwd = n / 2 - self._ring[:, 0] - 0.5
+        left = n / 2 - self._ring[:, 1] - 0.5
+        self._ring_bearing = np.arctan2(left, fwd)
+
+    def crop_matrix(self, spec: GridSpec, pose: Pose2) -> np.ndarray:
+        """(2, 3) affine map from crop pixel (col, row) to grid cell (col, row) coordinates."""
+        n, c, r = self.cfg.size, self.cfg.cell, spec.resolution
+        cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
+        # crop (col j, row i) -> robot (x, y) = (n/2 - i - 0.5, n/2 - j - 0.5) * c
+        # robot -> world: X = px + cy x - sy y, Y = py + sy x + cy y; world -> cell: (X - ox)/r - 0.5
+        a = np.array([[0.0, -c], [-c, 0.0]])  # d(x, y)/d(j, i)
+        b = np.array([(n / 2 - 0.5) * c, (n / 2 - 0.5) * c])
+        rot = np.array([[cy, -sy], [sy, cy]])
+        lin = rot @ a / r
+        off = (rot @ b + (pose.x - spec.origin_x, pose.y - spec.origin_y)) / r - 0.5
+        return np.hstack([lin, off[:, None]]).astype(np.float64)
+
+    def crop(
+        self, grid: np.ndarray, spec: GridSpec, pose: Pose2, outside: int, nearest: bool = False
+    ) -> np.ndarray:
+        n = self.cfg.size
+        flags = (cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR) | cv2.WARP_INVERSE_MAP
+        return cv2.warpAffine(grid, self.crop_matrix(spec, pose), (n, n), flags=flags,
+                              borderMode=cv2.BORDER_CONSTANT, borderValue=outside)  # fmt: skip
+
+    def build(self, occupancy_u8: np.ndarray, heat_u8: np.ndarray, spec: GridSpec, pose: Pose2,
+              velocity: tuple[float, float]) -> Observation:  # fmt: skip
+        """Observation from uint8 grids over ``spec`` (map frame), the estimated pose and (v, w)."""
+        occ = self.crop(occupancy_u8, spec, pose, UNKNOWN)
+        heat = self.crop(heat_u8, spec, pose, 0)
+        if self.cfg.border_heat:
+            self._border(heat, heat_u8, spec, pose)
+        return Observation(occ, heat, np.asarray(velocity, dtype=np.float32))
+
+    def _border(self, crop: np.ndarray, heat_u8: np.ndarray, spec: GridSpec, pose: Pose2) -> None:
+        """Draw heat believed outside the window on the border pixel along its bearing."""
+        hot = np.flatnonzero(heat_u8 >= int(self.cfg.heat_threshold * 255))
+        if not len(hot):
+            return
+        rc = np.stack(np.unravel_index(hot, spec.shape), axis=1)
+        rel = Pose2(pose.x, pose.y, pose.yaw).inverse().transform(spec.cell_to_world(rc))
+        half = self.cfg.size * self.cfg.cell / 2
+        out = (np.abs(rel[:, 0]) > half) | (np.abs(rel[:, 1]) > half)
+        if not out.any():
+            return
+        bearing = np.arctan2(rel[out, 1], rel[out, 0])
+        value = heat_u8.ravel()[hot[out]]
+        gap = np.abs((self._ring_bearing[None, :] - bearing[:, None] + np.pi) % (2 * np.pi) - np.pi)
+        nearest = np.argmin(gap, axis=1)
+        pix = self._ring[nearest]
+        np.maximum.at(crop, (pix[:, 0], pix[:, 1]), value)
