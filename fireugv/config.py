@@ -268,6 +268,8 @@ class PerceptionConfig:
     """[-] a pixel is a detection above this fire probability"""
     max_range: float = 8.0
     """[m] pixels farther than this do not update the heat grid"""
+    clear_height: float = 0.8
+    """[m] a view passing this low over a cell shows there is no fire in it"""
     l_hit: float = 1.2
     """[-] heat-grid log-odds per frame at a cell seen as fire with probability 1"""
     l_miss: float = -0.6

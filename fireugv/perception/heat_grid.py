@@ -29,20 +29,21 @@ class HeatGrid:
         self.log_odds.fill(self.cfg.l_min)
 
     def project(self, depth_m: np.ndarray, K: np.ndarray, T_robot_cam: np.ndarray, pose: Pose2):
-        """(N, 2) map-frame points of the pixels within range, and their flat pixel indices."""
+        """Map-frame 3D points of every pixel: (H, W, 3) [m] (x, y, z) and the camera's (x, y)."""
         h, w = depth_m.shape
         u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
-        ok = (depth_m < self.cfg.max_range).ravel()
-        d = depth_m.ravel()[ok]
-        rays = np.stack(
-            [(u.ravel()[ok] - K[0, 2]) / K[0, 0] * d, (v.ravel()[ok] - K[1, 2]) / K[1, 1] * d, d]
+        cam = np.stack(
+            [(u - K[0, 2]) / K[0, 0] * depth_m, (v - K[1, 2]) / K[1, 1] * depth_m, depth_m], axis=-1
         )
-        robot = T_robot_cam[:3, :3] @ rays + T_robot_cam[:3, 3:4]
+        robot = cam @ T_robot_cam[:3, :3].T + T_robot_cam[:3, 3]
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        xy = np.stack(
-            [pose.x + c * robot[0] - s * robot[1], pose.y + s * robot[0] + c * robot[1]], axis=1
+        x = pose.x + c * robot[..., 0] - s * robot[..., 1]
+        y = pose.y + s * robot[..., 0] + c * robot[..., 1]
+        eye = (
+            pose.x + c * T_robot_cam[0, 3] - s * T_robot_cam[1, 3],
+            pose.y + s * T_robot_cam[0, 3] + c * T_robot_cam[1, 3],
         )
-        return xy, np.flatnonzero(ok)
+        return np.stack([x, y, robot[..., 2]], axis=-1), np.array(eye)
 
     def update(
         self,
@@ -52,22 +53,41 @@ class HeatGrid:
         T_robot_cam: np.ndarray,
         pose: Pose2,
     ) -> None:
-        """Fold one frame's per-pixel fire probability (H, W) into the grid."""
-        xy, idx = self.project(depth_m, K, T_robot_cam, pose)
-        rc, inside = self.spec.world_to_cell(xy)
+        """Fold one frame's per-pixel fire probability (H, W) into the grid.
+
+        Cells where pixels land vote with the pixels' largest probability. Cells the camera saw
+        through low down (before each column's farthest low hit) vote "no fire": a fire there
+        would have blocked the view, so a fire that went out fades.
+        """
+        c, res = self.cfg, self.spec.resolution
+        pts, eye = self.project(depth_m, K, T_robot_cam, pose)
+        in_range = depth_m < c.max_range
+        hit_xy, hit_p = pts[in_range][:, :2], prob[in_range]
+        # see-through cells: along each column up to its farthest hit below ``clear_height`` (that
+        # ray stayed below it all the way, camera and hit both being lower)
+        dist = np.hypot(pts[..., 0] - eye[0], pts[..., 1] - eye[1])
+        low = np.where(pts[..., 2] < c.clear_height, np.minimum(dist, c.max_range), -1.0)
+        row = np.argmax(low, axis=0)
+        cols = np.arange(low.shape[1])
+        reach = low[row, cols]
+        ok = reach > 2 * res
+        if ok.any():
+            direction = (pts[row[ok], cols[ok], :2] - eye) / dist[row[ok], cols[ok], None]
+            t = np.arange(0.0, c.max_range, res)
+            keep = t[None, :] < reach[ok, None] - 2 * res
+            ray_xy = eye + direction[:, None, :] * t[None, :, None]
+            hit_xy = np.concatenate([hit_xy, ray_xy[keep]])
+            hit_p = np.concatenate([hit_p, np.zeros(int(keep.sum()), dtype=np.float32)])
+        rc, inside = self.spec.world_to_cell(hit_xy)
         if not inside.any():
             return
         cells = rc[inside, 0] * self.spec.width + rc[inside, 1]
-        p = prob.ravel()[idx][inside]
         best = np.zeros(self.log_odds.size, dtype=np.float32)
-        seen = np.zeros(self.log_odds.size, dtype=bool)
-        np.maximum.at(best, cells, p)
-        seen[cells] = True
-        c = self.cfg
+        np.maximum.at(best, cells, hit_p[inside])
+        seen = np.unique(cells)
         flat = self.log_odds.reshape(-1)
-        flat[seen] = np.clip(
-            flat[seen] + best[seen] * c.l_hit + (1.0 - best[seen]) * c.l_miss, c.l_min, c.l_max
-        )
+        b = best[seen]
+        flat[seen] = np.clip(flat[seen] + b * c.l_hit + (1.0 - b) * c.l_miss, c.l_min, c.l_max)
 
     def probability(self) -> np.ndarray:
         """(H, W) float32 fire probability."""
