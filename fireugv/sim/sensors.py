@@ -11,7 +11,6 @@ Camera frames follow OpenCV: x right, y down, z forward. ``extrinsics`` is ``T_r
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -19,63 +18,10 @@ import pybullet as p
 
 from ..config import CameraConfig, LidarConfig, OdometryConfig, ThermalConfig
 from ..geometry import Pose2
+from ..types import CameraFrame, LidarScan, OdometryReading, ThermalFrame
 
-
-@dataclass(frozen=True, eq=False)
-class LidarScan:
-    """One 2D scan.
-
-    angles_rad : (n,) float32, robot frame, counter-clockwise from ahead.
-    ranges_m : (n,) float32; ``inf`` where nothing was hit within ``max_range``, NaN for a dropout.
-    """
-
-    angles_rad: np.ndarray
-    ranges_m: np.ndarray
-    max_range: float
-
-    def points(self) -> np.ndarray:
-        """(k, 2) float64 [m] robot-frame points of the finite returns."""
-        ok = np.isfinite(self.ranges_m)
-        r, a = self.ranges_m[ok].astype(np.float64), self.angles_rad[ok].astype(np.float64)
-        return np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
-
-
-@dataclass(frozen=True, eq=False)
-class CameraFrame:
-    """One RGB-D frame.
-
-    rgb : (H, W, 3) uint8.
-    depth_m : (H, W) float32 [m], distance along the optical axis (``far`` where nothing is seen).
-    segmentation : (H, W) int32 PyBullet body id per pixel, -1 for none.
-    intrinsics : (3, 3) float64 pinhole matrix K.
-    extrinsics : (4, 4) float64 ``T_robot_camera``.
-    """
-
-    rgb: np.ndarray
-    depth_m: np.ndarray
-    segmentation: np.ndarray
-    intrinsics: np.ndarray
-    extrinsics: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
-class ThermalFrame:
-    """One thermal frame: ``temperature_c`` (h, w) float32 [degC], with its own K and extrinsics."""
-
-    temperature_c: np.ndarray
-    intrinsics: np.ndarray
-    extrinsics: np.ndarray
-
-
-@dataclass(frozen=True)
-class OdometryReading:
-    """Wheel odometry: ``delta`` since the last reading (previous robot frame) and the integrated
-    ``pose`` in the odometry frame (the pose at reset), both with drift; measured ``v`` [m/s], ``w`` [rad/s]."""
-
-    delta: Pose2
-    pose: Pose2
-    v: float
-    w: float
+__all__ = ["CameraFrame", "LidarScan", "OdometryReading", "ThermalFrame", "Lidar2D", "RgbdCamera",
+           "ThermalCamera", "WheelOdometry"]  # fmt: skip
 
 
 class Lidar2D:
