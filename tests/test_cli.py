@@ -49,8 +49,8 @@ def test_demo_runs_and_writes_pngs(tmp_path, capsys):
 
 def test_scripted_driver_puts_out_a_fire_in_view():
     import numpy as np
-
     from conftest import make_map
+
     from fireugv.config import SimConfig
     from fireugv.demo import ScriptedDriver
     from fireugv.geometry import Pose2
