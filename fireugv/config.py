@@ -253,17 +253,15 @@ class PerceptionConfig:
     hot_scale_c: float = 12.0
     """[degC] width of the thermal cue's logistic"""
     contrast_c: float = 25.0
-    """[degC] local contrast over the surrounding median at which the contrast cue reaches 0.5"""
+    """[degC] contrast over the scene's 20th-percentile temperature at which that cue reaches 0.5"""
     flame_hue_max: float = 50.0
     """[deg] flame colours have hue in [0, this]"""
     flame_sat_min: float = 0.55
     """[-] ... saturation above this"""
     flame_val_min: float = 0.6
     """[-] ... and value above this"""
-    visibility_sat: float = 0.12
-    """[-] local saturation below which a pixel is washed out (smoke): the colour cue abstains"""
     fused_hot_c: float = 130.0
-    """[degC] where colour abstains (smoke), fused needs this much heat (radiators stay below)"""
+    """[degC] fused: not flame-coloured (smoke, or a radiator) needs this much heat to be fire"""
     threshold: float = 0.5
     """[-] a pixel is a detection above this fire probability"""
     max_range: float = 8.0

@@ -3,13 +3,12 @@
 Cues (each a soft probability in [0, 1]):
 
 - thermal: ``sigmoid((T - hot_c) / hot_scale_c)``, gated by contrast over the scene's median;
-- flame colour: hue in [0, ``flame_hue_max``], high saturation and value (HSV);
-- colour availability: the local colour/contrast left in the RGB image. Smoke veils RGB toward
-  grey, so where it is low the colour cue abstains instead of voting "no fire".
+- flame colour: hue in [0, ``flame_hue_max``], high saturation and value (HSV).
 
-Modes (one class each, chosen by ``make_detector``): ``thermal_only`` (fooled by radiators),
-``rgb_only`` (blinded by smoke), ``fused`` = thermal AND (flame colour where colour is available,
-else much hotter than any radiator), ``none`` (no camera channel: the LiDAR-only ablation).
+Modes (one class each, chosen by ``make_detector``): ``thermal_only`` (warm is fire: it must be
+sensitive enough for weak fires behind smoke, so it takes radiators for fires), ``rgb_only``
+(blinded by smoke), ``fused`` = warm AND (flame-coloured OR hotter than any radiator), ``none``
+(no camera channel: the LiDAR-only ablation).
 """
 
 from __future__ import annotations
@@ -29,7 +28,8 @@ def _sigmoid(x):
 def thermal_cue(temp: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     """(H, W) probability that a pixel is hot enough, and hotter than the scene, to burn."""
     hot = _sigmoid((temp - cfg.hot_c) / cfg.hot_scale_c)
-    contrast = _sigmoid((temp - np.median(temp) - cfg.contrast_c) / cfg.hot_scale_c)
+    background = np.percentile(temp, 20)  # not the median: a close fire may fill half the view
+    contrast = _sigmoid((temp - background - cfg.contrast_c) / cfg.hot_scale_c)
     return (hot * contrast).astype(np.float32)
 
 
@@ -46,19 +46,13 @@ def flame_cue(rgb: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     ).astype(np.float32)
 
 
-def colour_availability(rgb: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
-    """(H, W) in [0, 1]: how much colour and contrast the RGB still carries around each pixel."""
-    f = rgb.astype(np.float32) / 255.0
-    sat = f.max(axis=-1) - f.min(axis=-1)
-    lum = f.mean(axis=-1)
-    mean = cv2.blur(lum, (7, 7))
-    std = np.sqrt(np.maximum(cv2.blur(lum * lum, (7, 7)) - mean * mean, 0.0))
-    local = cv2.dilate(np.maximum(sat, 3.0 * std), np.ones((7, 7), np.uint8))
-    return _sigmoid((local - cfg.visibility_sat) / 0.03).astype(np.float32)
-
-
 class FusedDetector:
-    """Thermal evidence confirmed by flame colour; where smoke hides colour, only very hot counts."""
+    """Thermal evidence confirmed by flame colour, or heat no radiator reaches.
+
+    Warm and flame-coloured is a fire (even a weak one, in clear air). Warm and not flame-coloured
+    is a radiator unless it is far hotter than any hot object (``fused_hot_c``): smoke washes the
+    colour out of a flame but long-wave infrared still sees its heat.
+    """
 
     mode = "fused"
 
@@ -67,11 +61,8 @@ class FusedDetector:
 
     def detect(self, rgb: np.ndarray, temp: np.ndarray) -> np.ndarray:
         c = self.cfg
-        avail = colour_availability(rgb, c)
         very_hot = _sigmoid((temp - c.fused_hot_c) / c.hot_scale_c)
-        return (
-            thermal_cue(temp, c) * (avail * flame_cue(rgb, c) + (1.0 - avail) * very_hot)
-        ).astype(np.float32)
+        return (thermal_cue(temp, c) * np.maximum(flame_cue(rgb, c), very_hot)).astype(np.float32)
 
 
 class ThermalOnlyDetector:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 
 from ..config import PerceptionConfig
@@ -61,6 +62,9 @@ class HeatGrid:
         """
         c, res = self.cfg, self.spec.resolution
         pts, eye = self.project(depth_m, K, T_robot_cam, pose)
+        # a pixel votes fire only if its neighbours agree: silhouette edges (thermal blur,
+        # registration) would otherwise project onto the wall behind the fire
+        prob = cv2.erode(prob.astype(np.float32), np.ones((3, 3), np.uint8))
         in_range = depth_m < c.max_range
         hit_xy, hit_p = pts[in_range][:, :2], prob[in_range]
         # see-through cells: along each column up to its farthest hit below ``clear_height`` (that
