@@ -37,6 +37,11 @@ from fireugv.sim.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = {"clear": 0.0, "heavy smoke": 0.8}  # uniform density: RGB keeps ~5 % over 3 m, LWIR ~80 %
+FIRES = {
+    "fires as drawn": None,
+    "weak fires (I=0.12)": 0.12,
+}  # weak: what a fire is while sprayed out
+CONDITIONS = [(f, s) for f in FIRES for s in SMOKE]
 MIN_FIRE_PX = 8
 NAV_REACH = 0.5
 
@@ -143,7 +148,10 @@ def run(maps: str | Path = ROOT / "maps" / "test", views: int = 24, seed: int = 
     paths = sorted(Path(maps).glob("*.yaml")) if Path(maps).is_dir() else [Path(maps)]
     cfg = SimConfig()
     detectors = {m: make_detector(replace(base, mode=m)) for m in MODES}
-    totals = {(m, cond): {} for m in MODES for cond in SMOKE}
+    # the honest control: a thermal-only detector as insensitive as fused is without flame colour
+    hot = replace(base, mode="thermal_only", hot_c=base.fused_hot_c)
+    detectors[f"thermal_only, hot_c={base.fused_hot_c:g}"] = make_detector(hot)
+    totals = {(m, cond): {} for m in detectors for cond in CONDITIONS}
     example = None
     for path in paths:
         world = World(load_map(path, cfg.robot.radius), cfg)
@@ -152,13 +160,16 @@ def run(maps: str | Path = ROOT / "maps" / "test", views: int = 24, seed: int = 
         for s in (cam, th, lidar):
             s.reset(world)
         poses = sample_views(world, np.random.default_rng(seed), views)
-        fire_bodies = set(world.fire_bodies)
-        f = world.fires
-        for cond, density in SMOKE.items():
+        drawn = world.fires.truth()
+        for cond in CONDITIONS:
+            weak, density = FIRES[cond[0]], SMOKE[cond[1]]
+            inten = drawn.intensity if weak is None else np.full_like(drawn.intensity, weak)
+            world.set_fires(drawn.position, drawn.radius, inten)
+            fire_bodies, f = set(world.fire_bodies), world.fires
             world.smoke.density[:] = density * world.smoke.open
-            grids = {m: HeatGrid(replace(base, mode=m), world.spec.grid) for m in MODES}
+            grids = {m: HeatGrid(base, world.spec.grid) for m in detectors}
             seen = np.zeros(len(f.radius), dtype=bool)
-            for pose, kind in poses:
+            for pose, _ in poses:
                 world.place_robot(pose)
                 rgb, t = cam.read(world), th.read(world)
                 temp, _ = ThermalRegistration.from_frames(rgb, t).register(
@@ -177,23 +188,27 @@ def run(maps: str | Path = ROOT / "maps" / "test", views: int = 24, seed: int = 
                 if (
                     png is not None
                     and example is None
-                    and cond == "heavy smoke"
+                    and cond == CONDITIONS[1]
                     and fire_mask.sum() >= 20
                     and heat_mask.sum() >= 20
                 ):
                     example = (path, pose)
-            for m in MODES:
+            for m in detectors:
                 for k, v in grid_scores(
                     grids[m], f.position, f.radius, seen, base.threshold
                 ).items():
                     totals[(m, cond)]["grid_" + k] = totals[(m, cond)].get("grid_" + k, 0) + v
         if png is not None and example is not None and example[0] == path:
-            write_pngs(world, example[1], poses, detectors, base, Path(png))
+            world.set_fires(
+                drawn.position, drawn.radius, drawn.intensity
+            )  # the PNG: fires as drawn
+            world.smoke.density[:] = SMOKE["heavy smoke"] * world.smoke.open
+            write_pngs(world, example[1], poses, {m: detectors[m] for m in MODES}, base, Path(png))
         world.close()
     rows = []
     for (m, cond), a in totals.items():
         rows.append({
-            "mode": m, "condition": cond,
+            "mode": m, "fires": cond[0], "air": cond[1],
             "frame_precision": _ratio(a["tp"], a["tp"] + a["fp"]), "frame_recall": _ratio(a["found"], a["positive"]),
             "false_alarms_on_heat_sources": a["fp_heat"], "frames_with_fire": a["positive"],
             "grid_precision": _ratio(a["grid_tp"], a["grid_tp"] + a["grid_fp"]),
@@ -254,10 +269,10 @@ def write_pngs(world, pose, poses, detectors, base, out: Path) -> None:
 
 def table(res: dict) -> str:
     lines = [f"maps: {res['maps']}, {res['views_per_map']} views per map, pose: {res['pose']}", "",
-             "| mode | condition | frame precision | frame recall | false alarms on heat sources | grid precision | grid recall |",
-             "|---|---|---:|---:|---:|---:|---:|"]  # fmt: skip
+             "| mode | fires | air | frame precision | frame recall | false alarms on heat sources | grid precision | grid recall |",
+             "|---|---|---|---:|---:|---:|---:|---:|"]  # fmt: skip
     for r in res["rows"]:
-        lines.append(f"| {r['mode']} | {r['condition']} | {r['frame_precision']:.2f} | {r['frame_recall']:.2f} | "
+        lines.append(f"| {r['mode']} | {r['fires']} | {r['air']} | {r['frame_precision']:.2f} | {r['frame_recall']:.2f} | "
                      f"{r['false_alarms_on_heat_sources']} | {r['grid_precision']:.2f} | {r['grid_recall']:.2f} |")  # fmt: skip
     return "\n".join(lines)
 

@@ -25,3 +25,15 @@ def test_bench_world_runs_small(tmp_path):
     out = tmp_path / "b.json"
     bench_world.main(["--maps", str(DATA / "box_room.yaml"), "--steps", "6", "--json", str(out), "--all-cores", "--no-ros"])
     assert json.loads(out.read_text())["steps"] == 6
+
+
+def test_bench_fusion_runs_small(tmp_path):
+    import bench_fusion
+
+    res = bench_fusion.run(maps=ROOT / "maps" / "train" / "corridor_a.yaml", views=6, png=tmp_path)
+    rows = {(r["mode"], r["fires"], r["air"]): r for r in res["rows"]}
+    assert ("fused", "fires as drawn", "heavy smoke") in rows
+    assert rows[("none", "fires as drawn", "clear")]["frame_recall"] == 0.0
+    assert "| fused |" in bench_fusion.table(res)
+    if res["png"]:
+        assert sorted(p.name for p in tmp_path.glob("*.png")) == [f"fusion_{m}.png" for m in sorted(bench_fusion.MODES)]
