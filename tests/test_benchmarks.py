@@ -35,5 +35,5 @@ def test_bench_fusion_runs_small(tmp_path):
     assert ("fused", "fires as drawn", "heavy smoke") in rows
     assert rows[("none", "fires as drawn", "clear")]["frame_recall"] == 0.0
     assert "| fused |" in bench_fusion.table(res)
-    if res["png"]:
-        assert sorted(p.name for p in tmp_path.glob("*.png")) == [f"fusion_{m}.png" for m in sorted(bench_fusion.MODES)]
+    assert res["png"] == str(tmp_path), "a smoky frame with a fire and a heat source in view was found"
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == [f"fusion_{m}.png" for m in sorted(bench_fusion.MODES)]
