@@ -24,10 +24,12 @@ class HeatGrid:
     def __init__(self, cfg: PerceptionConfig, spec: GridSpec):
         self.cfg, self.spec = cfg, spec
         self.log_odds = np.full(spec.shape, cfg.l_min, dtype=np.float32)
+        self._u8 = np.zeros(spec.shape, dtype=np.uint8)
 
     def reset(self) -> None:
         """Forget everything: every cell at ``l_min`` (no fire believed anywhere)."""
         self.log_odds.fill(self.cfg.l_min)
+        self._u8.fill(0)
 
     def project(self, depth_m: np.ndarray, K: np.ndarray, T_robot_cam: np.ndarray, pose: Pose2):
         """Map-frame 3D points of every pixel: (H, W, 3) [m] (x, y, z) and the camera's (x, y)."""
@@ -86,18 +88,26 @@ class HeatGrid:
         if not inside.any():
             return
         cells = rc[inside, 0] * self.spec.width + rc[inside, 1]
-        best = np.zeros(self.log_odds.size, dtype=np.float32)
-        np.maximum.at(best, cells, hit_p[inside])
-        seen = np.unique(cells)
+        seen, which = np.unique(cells, return_inverse=True)
+        best = np.zeros(len(seen), dtype=np.float32)
+        np.maximum.at(best, which, hit_p[inside])
         flat = self.log_odds.reshape(-1)
-        b = best[seen]
-        flat[seen] = np.clip(flat[seen] + b * c.l_hit + (1.0 - b) * c.l_miss, c.l_min, c.l_max)
+        flat[seen] = np.clip(
+            flat[seen] + best * c.l_hit + (1.0 - best) * c.l_miss, c.l_min, c.l_max
+        )
+        self._u8.reshape(-1)[seen] = self._to_u8(flat[seen])
 
     def probability(self) -> np.ndarray:
         """(H, W) float32 fire probability."""
         return (1.0 / (1.0 + np.exp(-self.log_odds))).astype(np.float32)
 
-    def as_uint8(self) -> np.ndarray:
-        """(H, W) uint8 heat: 0 at ``l_min`` (unseen or seen clear) ... 255 at ``l_max``."""
+    def _to_u8(self, log_odds: np.ndarray) -> np.ndarray:
         c = self.cfg
-        return np.round((self.log_odds - c.l_min) * (255.0 / (c.l_max - c.l_min))).astype(np.uint8)
+        return np.round((log_odds - c.l_min) * (255.0 / (c.l_max - c.l_min))).astype(np.uint8)
+
+    def as_uint8(self) -> np.ndarray:
+        """(H, W) uint8 heat: 0 at ``l_min`` (unseen or seen clear) ... 255 at ``l_max``.
+
+        Kept up to date cell by cell in ``update``: reading it costs nothing. Do not write to it.
+        """
+        return self._u8
