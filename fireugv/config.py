@@ -222,8 +222,9 @@ class MappingConfig:
     """[m] kiss-icp max range (the LiDAR's)"""
     min_range: float = 0.1
     """[m] kiss-icp min range"""
-    initial_threshold: float = 0.5
-    """[m] kiss-icp adaptive threshold start (0.5 helped on 2D logs)"""
+    initial_threshold: float = 0.1
+    """[m] kiss-icp adaptive threshold start (0.5 helped on the Intel log; with the wheel prior
+    0.1 beat 0.5 / 0.2 in bench_slam on train/val: 2.6 vs 3.1 cm ATE, early slides gone)"""
     min_motion_th: float = 0.01
     """[m] kiss-icp minimum motion for the adaptive threshold"""
     max_points_per_voxel: int = 20
@@ -232,14 +233,35 @@ class MappingConfig:
     """[-] kiss-icp threads (1: one core per environment; 0 = all cores)"""
     min_points: int = 20
     """[-] a scan with fewer finite returns is not registered: the pose follows wheel odometry"""
-    l_occ: float = 0.85
-    """[-] log-odds added at a beam's end point"""
+    densify_step: float = 0.05
+    """[m] points added along the surface between neighbouring returns (0 = raw returns only)"""
+    densify_max_gap: float = 0.5
+    """[m] neighbouring returns farther apart than this are not joined (a doorway, an edge)"""
+    point_std: float = 0.05
+    """[m] point-to-line error assumed per return in the ICP's information (bench_slam on train/val)"""
+    prior_trans_std: float = 0.03
+    """[-] wheel-odometry prior: translation std per step, relative to the distance. The prior_*
+    fields describe the robot's odometry (here sim ``OdometryConfig``'s, rounded up): set them
+    from its real noise, since too confident a prior lets the wheels' drift into the map"""
+    prior_rot_std: float = 0.03
+    """[-] wheel-odometry prior: heading std per step, relative to the angle turned"""
+    prior_rot_per_m: float = 0.01
+    """[rad/m] wheel-odometry prior: heading std per metre travelled"""
+    prior_min_trans: float = 0.002
+    """[m] wheel-odometry prior: least translation std per step"""
+    prior_min_rot: float = 0.002
+    """[rad] wheel-odometry prior: least heading std per step"""
+    scale_prior_steps: float = 5.0
+    """[steps] weight of the wheel-scale estimate's prior (1), in well-observed steps (5 beat 2,
+    20 and 100 in bench_slam on train/val, seeds 0-2)"""
+    l_occ: float = 1.2
+    """[-] log-odds added at a beam's end point (two hits turn a surely-free cell occupied)"""
     l_free: float = -0.4
     """[-] log-odds added along a beam"""
     l_min: float = -2.0
     """[-] clamp: a free cell turns occupied again after a few hits"""
-    l_max: float = 3.5
-    """[-] clamp: a ghost (cart gone) clears after a few see-through scans"""
+    l_max: float = 2.0
+    """[-] clamp: a ghost (cart gone) clears after l_max / -l_free = 5 see-through scans"""
 
 
 @dataclass(frozen=True)

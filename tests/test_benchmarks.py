@@ -15,7 +15,14 @@ def test_bench_world_runs_small(tmp_path):
 
     res = bench_world.run(maps=DATA / "box_room.yaml", steps=12, pin=False, ros_maps=((200, 0.05),))
     row = res["per_map"]["box_room"]
-    for part in ("world_step", "lidar", "rgbd_camera", "thermal_camera", "odometry", "step_all_sensors"):
+    for part in (
+        "world_step",
+        "lidar",
+        "rgbd_camera",
+        "thermal_camera",
+        "odometry",
+        "step_all_sensors",
+    ):
         assert row[part]["ms"] > 0
     assert row["lidar"]["pybullet_calls"] == 1.0, "one rayTestBatch per scan"
     assert row["rgbd_camera"]["pybullet_calls"] == 1.0, "one render per frame"
@@ -23,7 +30,18 @@ def test_bench_world_runs_small(tmp_path):
     assert res["ros_maps"][0]["wall_boxes"] > 0
     assert "| world_step |" in bench_world.table(res)
     out = tmp_path / "b.json"
-    bench_world.main(["--maps", str(DATA / "box_room.yaml"), "--steps", "6", "--json", str(out), "--all-cores", "--no-ros"])
+    bench_world.main(
+        [
+            "--maps",
+            str(DATA / "box_room.yaml"),
+            "--steps",
+            "6",
+            "--json",
+            str(out),
+            "--all-cores",
+            "--no-ros",
+        ]
+    )
     assert json.loads(out.read_text())["steps"] == 6
 
 
@@ -35,5 +53,9 @@ def test_bench_fusion_runs_small(tmp_path):
     assert ("fused", "fires as drawn", "heavy smoke") in rows
     assert rows[("none", "fires as drawn", "clear")]["frame_recall"] == 0.0
     assert "| fused |" in bench_fusion.table(res)
-    assert res["png"] == str(tmp_path), "a smoky frame with a fire and a heat source in view was found"
-    assert sorted(p.name for p in tmp_path.glob("*.png")) == [f"fusion_{m}.png" for m in sorted(bench_fusion.MODES)]
+    assert res["png"] == str(tmp_path), (
+        "a smoky frame with a fire and a heat source in view was found"
+    )
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == [
+        f"fusion_{m}.png" for m in sorted(bench_fusion.MODES)
+    ]

@@ -13,8 +13,16 @@ from fireugv.cli import main
 
 
 def test_help_explains_every_command():
-    for argv in (["--help"], ["maps", "--help"], ["maps", "check", "--help"], ["demo", "--help"], ["bench", "--help"]):
-        out = subprocess.run([sys.executable, "-m", "fireugv.cli", *argv], capture_output=True, text=True)
+    for argv in (
+        ["--help"],
+        ["maps", "--help"],
+        ["maps", "check", "--help"],
+        ["demo", "--help"],
+        ["bench", "--help"],
+    ):
+        out = subprocess.run(
+            [sys.executable, "-m", "fireugv.cli", *argv], capture_output=True, text=True
+        )
         assert out.returncode == 0, out.stderr
         assert "usage: fireugv" in out.stdout
 
@@ -39,7 +47,10 @@ def test_maps_check_missing_file_names_it(tmp_path, capsys):
 def test_demo_runs_and_writes_pngs(tmp_path, capsys):
     pytest.importorskip("matplotlib")
     out = tmp_path / "demo"
-    assert main(["demo", "--map", str(DATA / "box_room.yaml"), "--steps", "30", "--out", str(out)]) == 0
+    assert (
+        main(["demo", "--map", str(DATA / "box_room.yaml"), "--steps", "30", "--out", str(out)])
+        == 0
+    )
     text = capsys.readouterr().out
     assert "| map | seed | steps |" in text
     for name in ("trajectory.png", "frames.png"):

@@ -15,7 +15,12 @@ ALLOWED = {
     "perception": {"config", "errors", "geometry", "grid", "types", "perception"},
     "agent": {"config", "errors", "geometry", "grid", "types", "agent"},
 }
-HEAVY = {"pybullet": {"sim"}, "pybullet_utils": {"sim"}, "kiss_icp": {"mapping"}, "rerun": {"record"}}
+HEAVY = {
+    "pybullet": {"sim"},
+    "pybullet_utils": {"sim"},
+    "kiss_icp": {"mapping"},
+    "rerun": {"record"},
+}
 
 
 def layer_of(path: Path) -> str:

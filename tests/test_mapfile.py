@@ -52,7 +52,11 @@ def test_not_yaml(tmp_path):
 
 
 def test_missing_image(tmp_path):
-    fails({"image": "gone.pgm", "resolution": 0.05, "origin": [0, 0, 0]}, "image", ["not found", "gone.pgm"])
+    fails(
+        {"image": "gone.pgm", "resolution": 0.05, "origin": [0, 0, 0]},
+        "image",
+        ["not found", "gone.pgm"],
+    )
 
 
 def _write_pgm(path, img):
@@ -86,14 +90,28 @@ def test_unknown_keys():
 
 
 def test_negative_sizes():
-    fails(corridor(spawn_zones=[{"center": [1, 1], "size": [-1, 1]}]), "spawn_zones[0].size", ["> 0"])
+    fails(
+        corridor(spawn_zones=[{"center": [1, 1], "size": [-1, 1]}]), "spawn_zones[0].size", ["> 0"]
+    )
     fails(corridor(doors=[{"center": [5, 1.5], "width": -0.8}]), "doors[0].width", ["> 0", "-0.8"])
-    fails(corridor(carts=[{"path": [[2, 1.5], [6, 1.5]], "size": [0.8, -0.5]}]), "carts[0].size", ["> 0"])
+    fails(
+        corridor(carts=[{"path": [[2, 1.5], [6, 1.5]], "size": [0.8, -0.5]}]),
+        "carts[0].size",
+        ["> 0"],
+    )
 
 
 def test_zone_outside_map():
-    fails(corridor(fire_zones=[{"center": [12, 1.5], "size": [1, 1]}]), "fire_zones[0]", ["inside the map"])
-    fails(corridor(heat_sources=[{"center": [5, -3], "size": [1, 0.2]}]), "heat_sources[0]", ["inside the map"])
+    fails(
+        corridor(fire_zones=[{"center": [12, 1.5], "size": [1, 1]}]),
+        "fire_zones[0]",
+        ["inside the map"],
+    )
+    fails(
+        corridor(heat_sources=[{"center": [5, -3], "size": [1, 0.2]}]),
+        "heat_sources[0]",
+        ["inside the map"],
+    )
 
 
 def test_spawn_zone_inside_wall():
@@ -107,9 +125,14 @@ def test_fire_zone_unreachable():
     data = corridor(walls=corridor()["walls"] + [{"from": [5, 0], "to": [5, 3]}])
     fails(data, "fire_zones[0]", ["unreachable"])
     # a closed door in a gap blocks as well; an opening door does not
-    walls = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 3]}]
+    walls = corridor()["walls"] + [
+        {"from": [5, 0], "to": [5, 1.0]},
+        {"from": [5, 2.0], "to": [5, 3]},
+    ]
     door = {"center": [5, 1.5], "yaw": 1.5708, "width": 0.9}
-    fails(corridor(walls=walls, doors=[dict(door, mode="closed")]), "fire_zones[0]", ["unreachable"])
+    fails(
+        corridor(walls=walls, doors=[dict(door, mode="closed")]), "fire_zones[0]", ["unreachable"]
+    )
     assert make_map(corridor(walls=walls, doors=[door])).fire_masks[0].any()
 
 
@@ -117,7 +140,11 @@ def test_cart_through_wall_and_bad_counts():
     fails(corridor(carts=[{"path": [[2, 1.5], [2, 5]]}]), "carts[0].path", ["inside the map"])
     fails(corridor(carts=[{"path": [[2, 0.2], [6, 0.2]]}]), "carts[0].path", ["through a wall"])
     fails(corridor(fire_count=[3, 1]), "fire_count", ["low <= high"])
-    fails(corridor(doors=[{"center": [5, 1.5], "kind": "revolving"}]), "doors[0].kind", ["slide, hinge"])
+    fails(
+        corridor(doors=[{"center": [5, 1.5], "kind": "revolving"}]),
+        "doors[0].kind",
+        ["slide, hinge"],
+    )
     fails(corridor(fire_zones=[{"center": [8, 1.5], "size": [1, 1], "intensity": [0.5, 2.0]}]),
           "fire_zones[0].intensity", ["<= 1"])  # fmt: skip
 
@@ -166,19 +193,35 @@ def test_merge_cells_exact_and_few_on_large_plan():
     assert len(rects) < 400
 
 
-GAP_WALLS = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 3]}]
+GAP_WALLS = corridor()["walls"] + [
+    {"from": [5, 0], "to": [5, 1.0]},
+    {"from": [5, 2.0], "to": [5, 3]},
+]
 
 
 def test_doors_must_close_a_gap_of_their_width():
     ok = {"center": [5, 1.5], "yaw": 1.5708, "width": 0.9}
     assert make_map(corridor(walls=GAP_WALLS, doors=[ok])).doors[0].width == 0.9
-    fails(corridor(walls=GAP_WALLS, doors=[dict(ok, center=[3, 1.5])]), "doors[0].width", ["walls at both ends"])
-    fails(corridor(walls=GAP_WALLS, doors=[dict(ok, center=[5, 0.6])]), "doors[0].center", ["overlaps a wall"])
+    fails(
+        corridor(walls=GAP_WALLS, doors=[dict(ok, center=[3, 1.5])]),
+        "doors[0].width",
+        ["walls at both ends"],
+    )
+    fails(
+        corridor(walls=GAP_WALLS, doors=[dict(ok, center=[5, 0.6])]),
+        "doors[0].center",
+        ["overlaps a wall"],
+    )
     # a slide door needs its pocket on +yaw; a hinge door needs floor to swing over
-    walls = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 2.2]}]
+    walls = corridor()["walls"] + [
+        {"from": [5, 0], "to": [5, 1.0]},
+        {"from": [5, 2.0], "to": [5, 2.2]},
+    ]
     fails(corridor(walls=walls, doors=[dict(ok, width=0.85)]), "doors[0].yaw", ["wall pocket"])
     assert make_map(corridor(walls=GAP_WALLS, doors=[dict(ok, kind="hinge")]))
-    cramped = corridor(walls=GAP_WALLS + [{"from": [3.5, 1.0], "to": [4.5, 1.0]}], doors=[dict(ok, kind="hinge")])
+    cramped = corridor(
+        walls=GAP_WALLS + [{"from": [3.5, 1.0], "to": [4.5, 1.0]}], doors=[dict(ok, kind="hinge")]
+    )
     fails(cramped, "doors[0].yaw", ["swing"])
 
 
@@ -200,7 +243,9 @@ def test_ros_modes_unknown_pixels(tmp_path):
     (r, c), _ = make_map(base, base_dir=tmp_path).grid.world_to_cell(np.array([2.0, 10.0 - 2.0]))
     assert make_map(base, base_dir=tmp_path).occupancy[r, c], "trinary: unknown is wall"
     assert not make_map(dict(base, unknown="free"), base_dir=tmp_path).occupancy[r, c]
-    assert not make_map(dict(base, mode="scale"), base_dir=tmp_path).occupancy[r, c], "scale: intermediate, not unknown"
+    assert not make_map(dict(base, mode="scale"), base_dir=tmp_path).occupancy[r, c], (
+        "scale: intermediate, not unknown"
+    )
     raw = np.where(_floor_plan() == 0, 100, 0).astype(np.uint8)
     raw[20:60, 20:60] = 255  # raw: > 100 is unknown
     _write_pgm(tmp_path / "raw.pgm", raw)

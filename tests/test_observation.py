@@ -32,7 +32,9 @@ def test_crop_is_heading_up_and_rotates_with_the_robot():
     occ, heat = grids(wall_x=2.0)
     o = b.build(occ, heat, SPEC, Pose2(0.0, 0.0, 0.0), (0.5, 0.1))
     rows, cols = np.nonzero(o.occupancy > 200)
-    assert rows.max() < n // 2 and abs(rows.mean() - (n / 2 - 2.0 / b.cfg.cell)) < 1.5, "wall ahead at the top"
+    assert rows.max() < n // 2 and abs(rows.mean() - (n / 2 - 2.0 / b.cfg.cell)) < 1.5, (
+        "wall ahead at the top"
+    )
     assert cols.min() == 0 and cols.max() == n - 1
     # facing +y the same wall is on the right
     o = b.build(occ, heat, SPEC, Pose2(0.0, 0.0, math.pi / 2), (0.5, 0.1))
@@ -41,7 +43,9 @@ def test_crop_is_heading_up_and_rotates_with_the_robot():
     # facing -x it is behind, at the bottom
     o = b.build(occ, heat, SPEC, Pose2(0.0, 0.0, math.pi), (0.5, 0.1))
     assert np.nonzero(o.occupancy > 200)[0].min() > n // 2
-    assert o.occupancy.dtype == np.uint8 and o.heat.dtype == np.uint8 and o.occupancy.shape == (n, n)
+    assert (
+        o.occupancy.dtype == np.uint8 and o.heat.dtype == np.uint8 and o.occupancy.shape == (n, n)
+    )
     np.testing.assert_array_equal(o.velocity, np.float32([0.5, 0.1]))
 
 

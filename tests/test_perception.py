@@ -58,8 +58,12 @@ def test_registration_identity_and_real_mount(scene):
     assert iou > 0.6, iou
     # registering with the wrong (identity) mounting misplaces it
     t = th.read(w)
-    naive = ThermalRegistration(f.intrinsics, f.extrinsics, f.intrinsics, f.extrinsics, f.depth_m.shape)
-    wrong, _ = naive.register(np.asarray(__import__("cv2").resize(t.temperature_c, (64, 48))), f.depth_m)
+    naive = ThermalRegistration(
+        f.intrinsics, f.extrinsics, f.intrinsics, f.extrinsics, f.depth_m.shape
+    )
+    wrong, _ = naive.register(
+        np.asarray(__import__("cv2").resize(t.temperature_c, (64, 48))), f.depth_m
+    )
     assert ((fire & (wrong > 150)).sum() / (fire | (wrong > 150)).sum()) < iou
 
 
@@ -107,7 +111,9 @@ def test_heat_grid_remembers_fire_not_radiator_and_fades_when_out(scene):
     def look(n):
         for _ in range(n):
             f, temp, _ = frames(w, cam, th)
-            grid.update(det.detect(f.rgb, temp), f.depth_m, f.intrinsics, f.extrinsics, w.robot.pose)
+            grid.update(
+                det.detect(f.rgb, temp), f.depth_m, f.intrinsics, f.extrinsics, w.robot.pose
+            )
 
     look(3)
     assert near_max(grid, FIRE) > 0.75, "the fire's true cell is hot"

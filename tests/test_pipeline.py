@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-
 from conftest import ROOT
+
 from fireugv.config import MappingConfig, ObservationConfig, PerceptionConfig, SimConfig
 from fireugv.mapping.occupancy import OccupancyGrid
 from fireugv.mapping.odometry import make_pose_estimator
@@ -23,7 +23,12 @@ def episode(seed: int, steps: int = 40):
     cfg = SimConfig()
     world = World(load_map(MAP), cfg)
     truth = world.reset(seed=seed)
-    lidar, cam, th, wheel = Lidar2D(cfg.lidar), RgbdCamera(cfg.camera), ThermalCamera(cfg.thermal), WheelOdometry(cfg.odometry)
+    lidar, cam, th, wheel = (
+        Lidar2D(cfg.lidar),
+        RgbdCamera(cfg.camera),
+        ThermalCamera(cfg.thermal),
+        WheelOdometry(cfg.odometry),
+    )
     for s in (lidar, cam, th, wheel):
         s.reset(world)
     mcfg = MappingConfig()

@@ -70,14 +70,20 @@ def test_camera_one_render_gives_rgb_depth_segmentation(world):
     h, w = f.depth_m.shape
     assert f.rgb.shape == (h, w, 3) and f.rgb.dtype == np.uint8
     assert f.depth_m[h // 2, w // 2] == pytest.approx(BOX[1] - 5.0 - 0.22, abs=0.03)
-    assert set(np.unique(f.segmentation)) <= set(world.wall_bodies) | {world.floor, world.ceiling, -1}
+    assert set(np.unique(f.segmentation)) <= set(world.wall_bodies) | {
+        world.floor,
+        world.ceiling,
+        -1,
+    }
     assert world.wall_bodies[0] in set(np.unique(f.segmentation))
 
 
 def fire_scene(heat=True):
     layers = {}
     if heat:
-        layers["heat_sources"] = [{"center": [7.0, 2.85], "size": [1.0, 0.12], "temperature": 75.0, "height": 0.8}]
+        layers["heat_sources"] = [
+            {"center": [7.0, 2.85], "size": [1.0, 0.12], "temperature": 75.0, "height": 0.8}
+        ]
     w = World(make_map(corridor(**layers)))
     w.reset(seed=0)
     return w

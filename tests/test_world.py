@@ -45,7 +45,10 @@ def test_robot_stops_at_wall_and_counts_contact(world):
 
 
 def test_robot_stops_at_closed_door():
-    walls = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 3]}]
+    walls = corridor()["walls"] + [
+        {"from": [5, 0], "to": [5, 1.0]},
+        {"from": [5, 2.0], "to": [5, 3]},
+    ]
     door = {"center": [5, 1.5], "yaw": math.pi / 2, "width": 1.0, "mode": "closed"}
     data = corridor(walls=walls, doors=[door], fire_zones=[{"center": [2.5, 1.5], "size": [1, 1]}])
     data["spawn_zones"] = [{"center": [1.0, 1.5], "size": [0.5, 0.5]}]
@@ -139,7 +142,10 @@ def test_spray_blocked_by_wall():
 
 
 def test_door_follows_schedule():
-    walls = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 3]}]
+    walls = corridor()["walls"] + [
+        {"from": [5, 0], "to": [5, 1.0]},
+        {"from": [5, 2.0], "to": [5, 3]},
+    ]
     door = {"center": [5, 1.5], "yaw": math.pi / 2, "width": 1.0, "period": 8.0, "open_time": 4.0}
     w = World(make_map(corridor(walls=walls, doors=[door])))
     w.reset(seed=0)
@@ -161,8 +167,17 @@ def test_door_follows_schedule():
 
 
 def test_random_doors_change():
-    walls = corridor()["walls"] + [{"from": [5, 0], "to": [5, 1.0]}, {"from": [5, 2.0], "to": [5, 3]}]
-    door = {"center": [5, 1.5], "yaw": math.pi / 2, "width": 1.0, "mode": "random", "toggle_rate": 0.5}
+    walls = corridor()["walls"] + [
+        {"from": [5, 0], "to": [5, 1.0]},
+        {"from": [5, 2.0], "to": [5, 3]},
+    ]
+    door = {
+        "center": [5, 1.5],
+        "yaw": math.pi / 2,
+        "width": 1.0,
+        "mode": "random",
+        "toggle_rate": 0.5,
+    }
     w = World(make_map(corridor(walls=walls, doors=[door])))
     w.reset(seed=3)
     w.place_robot(Pose2(1.5, 1.5, 0.0))
@@ -194,7 +209,13 @@ def test_same_seed_same_episode_bit_for_bit():
     from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 
     data = corridor(
-        carts=[{"path": [[3.0, 1.0], [7.0, 1.0], [7.0, 2.0], [3.0, 2.0]], "size": [0.6, 0.4], "speed": 0.5}],
+        carts=[
+            {
+                "path": [[3.0, 1.0], [7.0, 1.0], [7.0, 2.0], [3.0, 2.0]],
+                "size": [0.6, 0.4],
+                "speed": 0.5,
+            }
+        ],
         smoke={"emission": 1.0, "drift": [0.1, 0.0]},
     )
     m = make_map(data)
@@ -203,7 +224,12 @@ def test_same_seed_same_episode_bit_for_bit():
     def episode():
         w = World(m, cfg)
         w.reset(seed=11)
-        sensors = [Lidar2D(cfg.lidar), RgbdCamera(cfg.camera), ThermalCamera(cfg.thermal), WheelOdometry(cfg.odometry)]
+        sensors = [
+            Lidar2D(cfg.lidar),
+            RgbdCamera(cfg.camera),
+            ThermalCamera(cfg.thermal),
+            WheelOdometry(cfg.odometry),
+        ]
         for s in sensors:
             s.reset(w)
         actions = np.random.default_rng(0).integers(0, 5, 60)
@@ -224,7 +250,9 @@ def test_same_seed_same_episode_bit_for_bit():
 
 def test_thousand_resets_do_not_leak():
     psutil = pytest.importorskip("psutil")
-    m = make_map(corridor(fire_count=[1, 3], carts=[{"path": [[3.0, 1.5], [7.0, 1.5]], "size": [0.6, 0.4]}]))
+    m = make_map(
+        corridor(fire_count=[1, 3], carts=[{"path": [[3.0, 1.5], [7.0, 1.5]], "size": [0.6, 0.4]}])
+    )
     w = World(m)
     w.reset(seed=0)
     for _ in range(50):

@@ -530,7 +530,9 @@ def _check_door_fits(r: _Reader, door: DoorSpec, grid: GridSpec, occupancy: np.n
         return occ | ~inside
 
     ax = np.array([math.cos(door.yaw), math.sin(door.yaw)])
-    inset = 0.1 + 2 * grid.resolution  # leaves may overlap the gap's edges; rasters are a cell coarse
+    inset = (
+        0.1 + 2 * grid.resolution
+    )  # leaves may overlap the gap's edges; rasters are a cell coarse
     if occupied(_leaf_points(door, 0.0, inset)).any():
         r.fail("center", "the closed leaf overlaps a wall: expected the door in a gap of its width")
     ends = np.array([door.cx, door.cy]) + np.outer([-1, 1], ax) * (door.width / 2 + 0.06)
