@@ -5,3 +5,16 @@ agent``. Importing the package is light: heavy dependencies load in the module t
 """
 
 __version__ = "0.1.0"
+
+
+def _register() -> None:
+    """Register ``FireUGV-v0`` with Gymnasium (a string entry point: importing stays light)."""
+    try:
+        from gymnasium.envs.registration import register, registry
+    except ImportError:  # gymnasium is a dependency; tolerate its absence for the bare tools
+        return
+    if "FireUGV-v0" not in registry:
+        register(id="FireUGV-v0", entry_point="fireugv.env:FireUGVEnv", max_episode_steps=None)
+
+
+_register()

@@ -315,6 +315,27 @@ class ObservationConfig:
 
 
 @dataclass(frozen=True)
+class RewardConfig:
+    """Reward weights: the paper's defaults (``fireugv.reward``)."""
+
+    progress: float = 1.0
+    """[-] for a step that reduces the distance to the nearest burning fire"""
+    progress_epsilon: float = 0.01
+    """[m] the least reduction that counts as progress"""
+    extinguish: float = 5.0
+    """[-] per fire put out"""
+    step: float = -0.1
+    """[-] every step"""
+    collision: float = -1.0
+    """[-] per step with a collision"""
+    shaping: str = "paper"
+    """``paper`` (+progress for getting closer, straight-line) or ``geodesic`` (potential-based:
+    progress * (d_before - gamma * d_after) on path distances, which leaves the optimal policy unchanged)"""
+    gamma: float = 0.99
+    """[-] discount of the potential-based shaping"""
+
+
+@dataclass(frozen=True)
 class SimConfig:
     """Everything the simulated building and its raw sensors need."""
 
@@ -393,3 +414,18 @@ def load_config(path: str | Path, base: Any | None = None) -> Any:
 def to_dict(cfg: Any) -> dict[str, Any]:
     """The config as plain nested dicts (for saving beside a run)."""
     return dataclasses.asdict(cfg)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything ``FireUGV-v0`` wires together."""
+
+    sim: SimConfig = field(default_factory=SimConfig)
+    mapping: MappingConfig = field(default_factory=MappingConfig)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    max_steps: int = 500
+    """[steps] an episode is truncated here (the paper's limit)"""
+    camera_period: int = 1
+    """[steps] the cameras and the heat grid update every this many steps (LiDAR every step)"""

@@ -203,3 +203,42 @@ def _cart(ax, cart) -> None:
     corner = (x - c * hl + s * hw, y - s * hl - c * hw)  # the rectangle's own lower-left
     ax.add_patch(Rectangle(corner, cart.length, cart.width, angle=yaw, facecolor=CART, alpha=0.8,
                            edgecolor="#0b6470", zorder=4))  # fmt: skip
+
+
+def top_down(spec, truth, world, pose_estimate=None, scale: int = 4) -> np.ndarray:
+    """(H, W, 3) uint8 top-down picture of an episode's state (for ``render_mode="rgb_array"``).
+
+    Walls grey, fires orange (dark once out), carts green, door leaves brown, the robot blue with its
+    heading; drawn with OpenCV so it is cheap enough for every step.
+    """
+    import cv2
+
+    occ = np.flipud(spec.occupancy)
+    img = np.where(occ[..., None], np.uint8(60), np.uint8(235)).repeat(3, axis=2)
+    img = cv2.resize(
+        img, (occ.shape[1] * scale // 2, occ.shape[0] * scale // 2), interpolation=cv2.INTER_NEAREST
+    )
+    px = scale / 2 / spec.grid.resolution  # pixels per metre
+    x0, _, _, y1 = spec.grid.extent
+
+    def to_px(x, y):
+        return int(round((x - x0) * px)), int(round((y1 - y) * px))
+
+    for k, pose in zip(world.carts, truth.cart_poses):
+        cv2.circle(img, to_px(pose[0], pose[1]), max(2, int(0.3 * px)), (60, 160, 60), -1)
+    for d in world.doors:
+        x, y, yaw = d.leaf_pose(d.open_frac)
+        h = d.spec.width / 2
+        cv2.line(img, to_px(x - h * np.cos(yaw), y - h * np.sin(yaw)), to_px(x + h * np.cos(yaw), y + h * np.sin(yaw)),
+                 (140, 90, 50), max(1, int(0.08 * px)))  # fmt: skip
+    f = truth.fires
+    for (x, y), r, i, burning in zip(f.position, f.radius, f.intensity, f.burning):
+        colour = (255, int(200 - 120 * i), 30) if burning else (40, 40, 40)
+        cv2.circle(img, to_px(x, y), max(2, int(r * px)), colour, -1)
+    p = truth.robot_pose
+    c = to_px(p.x, p.y)
+    cv2.circle(img, c, max(2, int(0.25 * px)), (40, 80, 220), -1)
+    cv2.line(
+        img, c, to_px(p.x + 0.45 * np.cos(p.yaw), p.y + 0.45 * np.sin(p.yaw)), (255, 255, 255), 1
+    )
+    return img

@@ -1,0 +1,142 @@
+"""FireUGV-v0: Gymnasium contract, vector env, reproducibility, reward terms, episode end."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from conftest import ROOT, corridor, make_map
+
+import fireugv  # noqa: F401  (registers FireUGV-v0)
+from fireugv.config import EnvConfig, RewardConfig
+from fireugv.geometry import Pose2
+from fireugv.reward import episode_end, reward
+from fireugv.sim.world import World
+from fireugv.types import Action
+
+MAP = str(ROOT / "maps" / "train" / "corridor_a.yaml")
+
+
+def test_check_env_passes():
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make("FireUGV-v0", maps=MAP, pose="ground_truth")
+    check_env(env.unwrapped, skip_render_check=True)
+    env.close()
+
+
+def test_vector_env_of_two_runs():
+    envs = gym.vector.AsyncVectorEnv([lambda: gym.make("FireUGV-v0", maps=MAP) for _ in range(2)])
+    obs, info = envs.reset(seed=[1, 2])
+    assert obs["occupancy"].shape == (2, 64, 64)
+    for _ in range(5):
+        obs, r, term, trunc, info = envs.step(np.array([Action.FORWARD, Action.TURN_LEFT]))
+    assert r.shape == (2,) and obs["heat"].dtype == np.uint8
+    envs.close()
+
+
+def test_same_seed_same_trajectory_and_rewards():
+    actions = [0, 0, 1, 0, 4, 2, 0, 0, 3, 0] * 3
+
+    def run():
+        env = gym.make("FireUGV-v0", maps=str(ROOT / "maps" / "train"))
+        obs, info = env.reset(seed=7)
+        out = [(info["map"], obs["occupancy"].copy())]
+        for a in actions:
+            obs, r, term, trunc, info = env.step(a)
+            out.append(
+                (r, obs["occupancy"].copy(), obs["heat"].copy(), env.unwrapped.truth.robot_pose)
+            )
+        env.close()
+        return out
+
+    a, b = run(), run()
+    assert a[0][0] == b[0][0]
+    for sa, sb in zip(a[1:], b[1:]):
+        assert sa[0] == sb[0] and sa[3] == sb[3]
+        np.testing.assert_array_equal(sa[1], sb[1])
+        np.testing.assert_array_equal(sa[2], sb[2])
+
+
+def test_render_rgb_array():
+    env = gym.make("FireUGV-v0", maps=MAP, render_mode="rgb_array", pose="ground_truth")
+    env.reset(seed=0)
+    img = env.render()
+    assert img.ndim == 3 and img.shape[2] == 3 and img.dtype == np.uint8 and img.std() > 10
+    env.close()
+
+
+@pytest.fixture
+def world():
+    w = World(make_map(corridor()))
+    w.reset(seed=0)
+    w.set_fires(np.array([[8.0, 1.5]]), np.array([0.3]), np.array([0.5]))
+    yield w
+    w.close()
+
+
+def test_reward_progress_toward_fire(world):
+    cfg = RewardConfig()
+    world.place_robot(Pose2(3.0, 1.5, 0.0))
+    before = world.truth()
+    after = world.step(Action.FORWARD)
+    total, terms = reward(before, after, cfg)
+    assert terms == {"progress": 1.0, "extinguish": 0.0, "step": -0.1, "collision": 0.0}
+    assert total == pytest.approx(0.9)
+    # moving away is no progress
+    world.place_robot(Pose2(3.0, 1.5, np.pi))
+    before = world.truth()
+    total, terms = reward(before, world.step(Action.FORWARD), cfg)
+    assert terms["progress"] == 0.0 and total == pytest.approx(-0.1)
+    # geodesic (potential) shaping pays in proportion and can be negative
+    geo = dataclasses.replace(cfg, shaping="geodesic")
+    world.place_robot(Pose2(3.0, 1.5, np.pi))
+    before = world.truth()
+    _, terms = reward(before, world.step(Action.FORWARD), geo)
+    assert terms["progress"] < 0
+
+
+def test_reward_collision(world):
+    world.place_robot(Pose2(1.0, 1.5, np.pi))  # facing the end wall, 0.93 m away
+    before = world.truth()
+    for _ in range(6):
+        after = world.step(Action.FORWARD)
+        total, terms = reward(before, after, RewardConfig())
+        before = after
+    assert after.collided and terms["collision"] == -1.0
+
+
+def test_reward_extinguish_and_termination(world):
+    world.place_robot(Pose2(7.0, 1.5, 0.0))
+    before = world.truth()
+    got = []
+    for _ in range(20):
+        after = world.step(Action.SPRAY)
+        total, terms = reward(before, after, RewardConfig())
+        got.append((terms["extinguish"], episode_end(after, 500)))
+        before = after
+        if after.fires.n_burning == 0:
+            break
+    assert got[-1] == (5.0, (True, False)), "+5 and terminated on the step the last fire goes out"
+    assert all(e == 0.0 and not t for e, (t, _) in got[:-1])
+
+
+def test_truncation_at_the_step_limit():
+    env = gym.make("FireUGV-v0", maps=MAP, config=EnvConfig(max_steps=5), pose="ground_truth")
+    env.reset(seed=0)
+    flags = [env.step(Action.IDLE)[2:4] for _ in range(5)]
+    assert flags[:4] == [(False, False)] * 4 and flags[4] == (False, True)
+    env.close()
+
+
+def test_options_select_ablations():
+    env = gym.make(
+        "FireUGV-v0", maps=MAP, fusion="rgb_only", pose="ground_truth", smoke=0.0, doors="open"
+    )
+    _, info = env.reset(seed=0)
+    u = env.unwrapped
+    assert info["fusion"] == "rgb_only" and info["pose_source"] == "ground-truth pose (oracle)"
+    assert u.cfg.sim.smoke.level == 0.0 and u.cfg.sim.doors.behaviour == "open"
+    env.close()
