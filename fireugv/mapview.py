@@ -224,7 +224,7 @@ def top_down(spec, truth, world, pose_estimate=None, scale: int = 4) -> np.ndarr
     def to_px(x, y):
         return int(round((x - x0) * px)), int(round((y1 - y) * px))
 
-    for k, pose in zip(world.carts, truth.cart_poses):
+    for pose in truth.cart_poses:
         cv2.circle(img, to_px(pose[0], pose[1]), max(2, int(0.3 * px)), (60, 160, 60), -1)
     for d in world.doors:
         x, y, yaw = d.leaf_pose(d.open_frac)
