@@ -46,6 +46,7 @@ from .reward import episode_end, reached_fire, reward
 from .sim.mapfile import load_map
 from .sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 from .sim.world import World
+from .types import Belief
 
 
 def map_paths(maps) -> list[Path]:
@@ -132,6 +133,12 @@ class FireUGVEnv(gym.Env):
         self._record(self.truth)
         return obs, total, terminated, truncated, self._info(terms)
 
+    def belief(self) -> Belief:
+        """The robot's belief grids and pose estimate (for the A* baseline; views, not copies)."""
+        return Belief(
+            self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec, self.pose_estimate
+        )
+
     def render(self):
         if self.render_mode == "rgb_array":
             from .mapview import top_down
@@ -149,6 +156,7 @@ class FireUGVEnv(gym.Env):
         """Sensors -> pose and occupancy -> (every ``camera_period``) detection and heat -> obs."""
         w, truth = self.world, self.truth
         scan, odom = self.lidar.read(w), self.wheel.read(w)
+        self.last_scan = scan
         self.pose_estimate = self.pose_est.update(scan, odom, truth.robot_pose)
         self.occupancy.update(scan, self.pose_estimate)
         if truth.step % self.cfg.camera_period == 0:

@@ -8,6 +8,7 @@ from enum import IntEnum
 import numpy as np
 
 from .geometry import Pose2
+from .grid import GridSpec
 
 
 class Action(IntEnum):
@@ -120,3 +121,19 @@ class OdometryReading:
     pose: Pose2
     v: float
     w: float
+
+
+@dataclass(frozen=True, eq=False)
+class Belief:
+    """What the robot believes, for planners: the SLAM occupancy and heat grids over ``spec`` (the
+    start-anchored map frame) and the estimated pose. The same inputs the DQN's observation is cut
+    from; never ground truth (unless the labelled oracle pose mode is on).
+
+    occupancy : (H, W) uint8, 0 free ... 255 occupied, 128 unknown.
+    heat : (H, W) uint8, 0 no fire ... 255 surely fire.
+    """
+
+    occupancy: np.ndarray
+    heat: np.ndarray
+    spec: GridSpec
+    pose: Pose2

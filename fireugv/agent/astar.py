@@ -1,0 +1,269 @@
+"""The A* heuristic baseline: plan on the SLAM occupancy grid toward the hottest detection.
+
+On the robot's own belief (occupancy and heat grids, estimated pose — what the DQN sees, before
+cropping), each step:
+
+1. goal: the hottest heat-grid cell over ``heat_threshold``; with none, the nearest frontier (a
+   known-free cell next to unknown space): frontier exploration;
+2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
+   radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
+   steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
+3. act: spray when the goal is a fire within reach and ahead; else turn toward a look-ahead point
+   of the path, or drive forward when facing it; after a collision, turn away first.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from ..geometry import wrap_angle
+from ..grid import GridSpec
+from ..types import Action, Belief
+
+SQRT2 = math.sqrt(2.0)
+
+
+@dataclass(frozen=True)
+class AStarConfig:
+    plan_cell: float = 0.1
+    """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
+    inflate: float = 0.25
+    """[m] occupied cells grow by this (the robot radius)"""
+    occupied_u8: int = 170
+    """[-] occupancy value from which a cell is an obstacle"""
+    free_u8: int = 90
+    """[-] occupancy value below which a cell is known free"""
+    unknown_cost: float = 2.0
+    """[-] cost multiplier of moving through unknown cells"""
+    heat_threshold: int = 150
+    """[-] heat value (0-255) from which a cell is taken for a fire"""
+    spray_reach: float = 0.75
+    """[m] spray when the hottest cell (the fire's near surface) is this close to the robot centre:
+    the robot's edge then within 0.5 m of the fire (navigation success), the nozzle well in reach"""
+    spray_cone: float = math.radians(30)
+    """[rad] ... and within this bearing"""
+    aim_tol: float = math.radians(25)
+    """[rad] drive forward when the look-ahead point is within this bearing, else turn"""
+    lookahead: float = 0.6
+    """[m] look-ahead distance along the path"""
+    replan_every: int = 4
+    """[steps] replan at least this often"""
+
+
+class AStarPolicy:
+    """``act(obs, belief) -> action``; the observation itself is not needed (same inputs, uncropped)."""
+
+    name = "astar"
+
+    def __init__(self, cfg: AStarConfig | None = None):
+        self.cfg = cfg or AStarConfig()
+        self.reset()
+
+    def reset(self) -> None:
+        self.path: list[tuple[float, float]] = []
+        self.goal: tuple[float, float] | None = None
+        self.goal_is_fire = False
+        self.age = 0
+        self.last_pose = None
+        self.stuck = 0
+
+    def act(self, obs, belief: Belief) -> int:
+        c, pose = self.cfg, belief.pose
+        fire = self._hottest(belief)
+        if fire is not None:
+            d = math.hypot(fire[0] - pose.x, fire[1] - pose.y)
+            bearing = wrap_angle(math.atan2(fire[1] - pose.y, fire[0] - pose.x) - pose.yaw)
+            if d <= c.spray_reach:
+                if abs(bearing) <= c.spray_cone:
+                    return int(Action.SPRAY)
+                return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+        self._track_stuck(pose)
+        if self.stuck >= 3:  # pushing against something the map has not caught: turn away
+            self.stuck = 0 if self.stuck <= 4 else self.stuck - 2
+            self.path, self._moving = [], False
+            return int(Action.TURN_LEFT)
+        goal_moved = fire is not None and (self.goal is None or math.dist(fire, self.goal) > 0.3)
+        self.age += 1
+        if not self.path or goal_moved or self.age >= c.replan_every or self._blocked(belief):
+            self._plan(belief, fire)
+        if fire is not None and d <= c.spray_reach + 0.6:
+            self.path = [fire]  # the last stretch: straight at it
+        return self._follow(pose, belief)
+
+    # ------------------------------------------------------------------ pieces
+    def _hottest(self, b: Belief):
+        idx = int(np.argmax(b.heat))
+        if b.heat.flat[idx] < self.cfg.heat_threshold:
+            return None
+        rc = np.array(np.unravel_index(idx, b.heat.shape))
+        return tuple(b.spec.cell_to_world(rc))
+
+    def _track_stuck(self, pose) -> None:
+        if (
+            self.last_pose is not None
+            and math.hypot(pose.x - self.last_pose.x, pose.y - self.last_pose.y) < 0.02
+            and self._moving
+        ):
+            self.stuck = min(self.stuck + 2, 6)
+        else:
+            self.stuck = max(0, self.stuck - 1)
+        self.last_pose = pose
+
+    _moving = False
+
+    def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
+        """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
+        c, s = self.cfg, b.spec
+        k = max(1, int(round(c.plan_cell / s.resolution)))
+        h, w = s.height // k, s.width // k
+        occ = b.occupancy[: h * k, : w * k].reshape(h, k, w, k)
+        blocked = (occ >= c.occupied_u8).any(axis=(1, 3))
+        unknown = ((occ > c.free_u8) & (occ < c.occupied_u8)).all(axis=(1, 3))
+        spec = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
+        r = int(math.ceil(c.inflate / spec.resolution))
+        disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
+        inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
+        # the robot may stand inside the inflation (closer to a wall than its radius says, from map
+        # noise): free its own cell and the raw-free ring around it so a path out exists
+        (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
+        r0, r1, c0, c1 = max(sr - 1, 0), sr + 2, max(sc - 1, 0), sc + 2
+        inflated[r0:r1, c0:c1] = blocked[r0:r1, c0:c1]
+        return inflated, unknown, spec
+
+    def _plan(self, b: Belief, fire) -> None:
+        self.age = 0
+        blocked, unknown, spec = self.planning_grid(b)
+        (sr, sc), inside = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
+        blocked[sr, sc] = False  # the robot's own cell is free, whatever the inflation says
+        if fire is not None:
+            goal = np.zeros_like(blocked)
+            (gr, gc), _ = spec.world_to_cell(np.array(fire))
+            yy, xx = np.ogrid[: goal.shape[0], : goal.shape[1]]
+            reach = (self.cfg.spray_reach + 0.5) / spec.resolution  # the last stretch is direct
+            goal = ((yy - gr) ** 2 + (xx - gc) ** 2 <= reach**2) & ~blocked
+            target = (gr, gc)
+        else:
+            known_free = ~blocked & ~unknown
+            near_unknown = cv2.dilate(unknown.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(
+                bool
+            )
+            goal = known_free & near_unknown
+            goal[max(sr - 2, 0) : sr + 3, max(sc - 2, 0) : sc + 3] = False  # not where it stands
+            target = None
+        cells = astar(blocked, unknown, (int(sr), int(sc)), goal, target, self.cfg.unknown_cost)
+        self.goal = (
+            fire
+            if fire is not None
+            else (tuple(spec.cell_to_world(np.array(cells[-1]))) if cells else None)
+        )
+        self.goal_is_fire = fire is not None
+        self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
+        self._spec = spec
+
+    def _blocked(self, b: Belief) -> bool:
+        if not self.path:
+            return False
+        pts = np.array(self.path[:4])
+        rc, inside = b.spec.world_to_cell(pts)
+        return bool((b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any())
+
+    def _follow(self, pose, belief: Belief) -> int:
+        c = self.cfg
+        while self.path and math.hypot(self.path[0][0] - pose.x, self.path[0][1] - pose.y) < 0.25:
+            self.path.pop(0)
+        if not self.path:
+            self._moving = False
+            return int(Action.TURN_LEFT)  # nothing to go to: look around
+        target = self.path[-1]
+        for p in self.path:
+            if math.hypot(p[0] - pose.x, p[1] - pose.y) >= c.lookahead:
+                target = p
+                break
+        bearing = wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw)
+        if abs(bearing) > c.aim_tol:
+            self._moving = False
+            return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+        if self._front_blocked(belief):  # safety: never drive into what the LiDAR shows ahead
+            self._moving = False
+            self.path = []
+            return int(Action.TURN_LEFT if bearing >= 0 else Action.TURN_RIGHT)
+        self._moving = True
+        return int(Action.FORWARD)
+
+    def _front_blocked(self, b: Belief, ahead: float = 0.45, half_width: float = 0.27) -> bool:
+        """True if an occupied cell lies in the robot's swept path over the next ``ahead`` metres."""
+        p = b.pose
+        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + ahead, b.spec.resolution / 2),
+                             np.arange(-half_width, half_width + 1e-9, b.spec.resolution / 2))  # fmt: skip
+        c, s = math.cos(p.yaw), math.sin(p.yaw)
+        pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
+        rc, inside = b.spec.world_to_cell(pts)
+        return bool((b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any())
+
+
+def astar(blocked: np.ndarray, unknown: np.ndarray, start, goal_mask: np.ndarray, target=None,
+          unknown_cost: float = 2.0) -> list[tuple[int, int]]:  # fmt: skip
+    """Shortest 8-connected path from ``start`` to any cell of ``goal_mask``.
+
+    With a ``target`` cell the octile distance to it is the heuristic (A*); without, the search is
+    Dijkstra (nearest goal cell by path). Unknown cells cost ``unknown_cost`` per step. Returns the
+    cells from start to goal, or [] when no goal is reachable.
+    """
+    h, w = blocked.shape
+    if not goal_mask.any():
+        return []
+    tr, tc = target if target is not None else (0, 0)
+
+    def heur(r, c):
+        if target is None:
+            return 0.0
+        dr, dc = abs(r - tr), abs(c - tc)
+        return max(dr, dc) + (SQRT2 - 1.0) * min(dr, dc)
+
+    cost = np.where(unknown, unknown_cost, 1.0)
+    g = np.full((h, w), np.inf)
+    parent = -np.ones((h, w), dtype=np.int64)
+    sr, sc = start
+    g[sr, sc] = 0.0
+    heap = [(heur(sr, sc), 0.0, sr, sc)]
+    steps = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
+             (1, 1, SQRT2), (1, -1, SQRT2), (-1, 1, SQRT2), (-1, -1, SQRT2))  # fmt: skip
+    while heap:
+        _, gc_, r, c = heapq.heappop(heap)
+        if gc_ > g[r, c]:
+            continue
+        if goal_mask[r, c]:
+            out = [(r, c)]
+            while parent[out[-1]] >= 0:
+                p = int(parent[out[-1]])
+                out.append((p // w, p % w))
+            return out[::-1]
+        for dr, dc, step in steps:
+            nr, nc = r + dr, c + dc
+            if 0 <= nr < h and 0 <= nc < w and not blocked[nr, nc]:
+                ng = gc_ + step * cost[nr, nc]
+                if ng < g[nr, nc]:
+                    g[nr, nc] = ng
+                    parent[nr, nc] = r * w + c
+                    heapq.heappush(heap, (ng + heur(nr, nc), ng, nr, nc))
+    return []
+
+
+class RandomPolicy:
+    """Uniform random actions from its own seeded generator."""
+
+    name = "random"
+
+    def __init__(self, seed: int = 0):
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self) -> None:
+        pass
+
+    def act(self, obs, belief: Belief) -> int:
+        return int(self.rng.integers(5))

@@ -1,0 +1,68 @@
+"""The A* baseline's parts on constructed beliefs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fireugv.agent.astar import AStarPolicy, astar
+from fireugv.geometry import Pose2
+from fireugv.grid import GridSpec
+from fireugv.types import Action, Belief
+
+
+def test_astar_goes_round_a_wall_and_reports_unreachable():
+    blocked = np.zeros((20, 20), bool)
+    blocked[2:20, 10] = True  # a wall with a gap at the top rows 0-1
+    unknown = np.zeros_like(blocked)
+    goal = np.zeros_like(blocked)
+    goal[15, 15] = True
+    path = astar(blocked, unknown, (15, 5), goal, (15, 15))
+    assert path[0] == (15, 5) and path[-1] == (15, 15)
+    assert min(r for r, _ in path) <= 1, "through the gap"
+    assert all(not blocked[r, c] for r, c in path)
+    assert all(max(abs(a[0] - b[0]), abs(a[1] - b[1])) == 1 for a, b in zip(path, path[1:]))
+    blocked[0:2, 10] = True
+    assert astar(blocked, unknown, (15, 5), goal, (15, 15)) == []
+    # without a target: Dijkstra to the nearest goal cell
+    blocked[:] = False
+    goal[:] = False
+    goal[5, 5] = goal[18, 18] = True
+    assert astar(blocked, unknown, (7, 7), goal)[-1] == (5, 5)
+
+
+SPEC = GridSpec(-10.0, -10.0, 0.1, 200, 200)
+
+
+def belief(pose, fire=None, wall_ahead=False):
+    occ = np.zeros(SPEC.shape, np.uint8)  # all known free
+    occ[:2], occ[-2:], occ[:, :2], occ[:, -2:] = 255, 255, 255, 255
+    heat = np.zeros(SPEC.shape, np.uint8)
+    if fire is not None:
+        (r, c), _ = SPEC.world_to_cell(np.array(fire))
+        heat[r, c] = 255
+    if wall_ahead:
+        xs, _ = SPEC.cell_centers()
+        occ[:, (xs > 0.55) & (xs < 0.7)] = 255
+    return Belief(occ, heat, SPEC, pose)
+
+
+def test_sprays_a_fire_in_reach_and_ahead_turns_to_one_beside():
+    pol = AStarPolicy()
+    assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.6, 0.0))) == Action.SPRAY
+    assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.0, 0.6))) == Action.TURN_LEFT
+    assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.0, -0.6))) == Action.TURN_RIGHT
+
+
+def test_heads_for_a_far_fire_and_never_drives_into_a_wall_ahead():
+    pol = AStarPolicy()
+    assert pol.act(None, belief(Pose2(0, 0, 0), fire=(5.0, 0.0))) == Action.FORWARD
+    pol.reset()
+    a = pol.act(None, belief(Pose2(0, 0, 0), fire=(5.0, 0.0), wall_ahead=True))
+    assert a != Action.FORWARD
+    pol.reset()
+    assert pol.act(None, belief(Pose2(0, 0, math.pi), fire=(5.0, 0.0))) in (
+        Action.TURN_LEFT,
+        Action.TURN_RIGHT,
+    )
