@@ -101,6 +101,12 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_replay(args) -> int:
+    from .record import replay
+
+    return replay(args.file)
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="fireugv",
@@ -145,6 +151,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="out/demo", help="folder for trajectory.png and frames.png")
     p.set_defaults(fn=cmd_demo)
+
+    p = sub.add_parser("replay", help="open an episode recording (.rrd) in the Rerun viewer")
+    p.add_argument("file", help=".rrd file written by --record")
+    p.set_defaults(fn=cmd_replay)
 
     p = sub.add_parser(
         "bench", help="run a benchmark from benchmarks/ (e.g. `fireugv bench world --json x.json`)"
