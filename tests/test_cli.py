@@ -19,6 +19,7 @@ def test_help_explains_every_command():
         ["maps", "check", "--help"],
         ["demo", "--help"],
         ["bench", "--help"],
+        ["replay", "--help"],
     ):
         out = subprocess.run(
             [sys.executable, "-m", "fireugv.cli", *argv], capture_output=True, text=True
