@@ -101,6 +101,19 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_evaluate(args) -> int:
+    from .config import EnvConfig
+    from .evaluate import evaluate
+
+    policies = [args.policy] + ([args.vs] if args.vs else [])
+    cfg = EnvConfig(max_steps=args.max_steps)
+    res = evaluate(policies, args.maps, args.episodes, args.seed, args.out, workers=args.workers,
+                   record=args.record, config=cfg)  # fmt: skip
+    print((Path(args.out) / "results.md").read_text())
+    print(f"wrote {args.out}/results.json, results.md, metrics.png, trajectories_*.png")
+    return 0 if res else 1
+
+
 def cmd_replay(args) -> int:
     from .record import replay
 
@@ -151,6 +164,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="out/demo", help="folder for trajectory.png and frames.png")
     p.set_defaults(fn=cmd_demo)
+
+    p = sub.add_parser(
+        "evaluate", help="run policies on fixed-seed episodes: paper metrics, tests, table, PNGs"
+    )
+    p.add_argument(
+        "--policy", required=True, help="astar, random (or a checkpoint .pt once the DQN exists)"
+    )
+    p.add_argument(
+        "--vs", help="a second policy on the same episodes (adds the t-test and chi-square tests)"
+    )
+    p.add_argument("--maps", default="maps/test", help="map folder or file")
+    p.add_argument("--episodes", type=int, default=10)
+    p.add_argument(
+        "--seed", type=int, default=0, help="episode i uses seed S + i, for every policy"
+    )
+    p.add_argument("--out", default="out/eval")
+    p.add_argument("--workers", type=int, default=2, help="parallel worker processes")
+    p.add_argument("--max-steps", type=int, default=500)
+    p.add_argument(
+        "--record", action="store_true", help="write one Rerun .rrd per episode into --out"
+    )
+    p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser("replay", help="open an episode recording (.rrd) in the Rerun viewer")
     p.add_argument("file", help=".rrd file written by --record")

@@ -1,0 +1,241 @@
+"""``fireugv evaluate``: run policies over a map set on the same fixed-seed episodes and report the
+paper's metrics with 95 % intervals and its tests.
+
+Metrics per policy: navigation success (the robot's edge within 0.5 m of a burning fire's edge at
+some step), extinguishing success (every fire out before the step limit), time-to-extinguish [s]
+over successes and with failures counted at the limit, collisions per episode, water used, and a
+per-map breakdown. With two policies: a two-sample t-test on TTE (failures at the limit) and
+chi-square tests on both success rates (scipy).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .config import EnvConfig
+from .errors import FireUGVError
+
+POLICIES = ("astar", "random")
+
+
+def make_policy(name: str, seed: int):
+    from .agent.astar import AStarPolicy, RandomPolicy
+
+    if name == "astar":
+        return AStarPolicy()
+    if name == "random":
+        return RandomPolicy(seed)
+    if Path(name).suffix == ".pt":
+        raise FireUGVError(f"{name}: checkpoint policies need the DQN (issue 5), not available yet")
+    raise FireUGVError(
+        f"--policy {name!r}: expected one of {', '.join(POLICIES)} or a checkpoint .pt"
+    )
+
+
+def run_episode(job: dict) -> dict:
+    """One episode of ``job['policy']`` on ``job['maps']`` with ``job['seed']``; its metrics and path."""
+    import gymnasium as gym
+
+    import fireugv  # noqa: F401
+
+    from .record import make_recorder
+
+    env = gym.make("FireUGV-v0", maps=job["maps"], config=job["config"])
+    u = env.unwrapped
+    policy = make_policy(job["policy"], job["seed"])
+    obs, info = env.reset(seed=job["seed"])
+    rec = make_recorder(job.get("record"))
+    rec.start(u)
+    path, ret = [u.truth.robot_pose.as_array()[:2]], 0.0
+    while True:
+        action = policy.act(obs, u.belief())
+        obs, r, terminated, truncated, info = env.step(action)
+        ret += r
+        rec.log(u, action, r, ret)
+        path.append(u.truth.robot_pose.as_array()[:2])
+        if terminated or truncated:
+            break
+    rec.close()
+    dt = job["config"].sim.physics.control_dt
+    out = {
+        "policy": job["policy"], "seed": job["seed"], "map": info["map"], "fires": info["fires"],
+        "nav_success": bool(info["reached_fire"]), "ext_success": bool(terminated),
+        "tte_s": info["step"] * dt if terminated else None, "tte_at_limit_s": info["step"] * dt,
+        "collisions": info["collisions"], "water_used": info["water_used"], "return": ret,
+        "steps": info["step"], "path": np.array(path).tolist(), "map_source": u.world.spec.source,
+    }  # fmt: skip
+    env.close()
+    return out
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> list[float]:
+    """95 % Wilson score interval of a proportion."""
+    if n == 0:
+        return [float("nan"), float("nan")]
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return [max(0.0, c - h), min(1.0, c + h)]
+
+
+def mean_ci(x) -> tuple[float, list[float]]:
+    """Mean and 95 % t interval."""
+    from scipy import stats
+
+    x = np.asarray([v for v in x if v is not None], dtype=float)
+    if len(x) == 0:
+        return float("nan"), [float("nan"), float("nan")]
+    m = float(x.mean())
+    if len(x) < 2 or x.std() == 0:
+        return m, [m, m]
+    h = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
+    lo = m - h if x.min() < 0 else max(m - h, 0.0)  # counts and times are never negative
+    return m, [lo, m + h]
+
+
+def summarize(episodes: list[dict]) -> dict:
+    n = len(episodes)
+    nav = sum(e["nav_success"] for e in episodes)
+    ext = sum(e["ext_success"] for e in episodes)
+    tte, tte_ci = mean_ci([e["tte_s"] for e in episodes])
+    tte_all, tte_all_ci = mean_ci([e["tte_at_limit_s"] for e in episodes])
+    col, col_ci = mean_ci([e["collisions"] for e in episodes])
+    water, _ = mean_ci([e["water_used"] for e in episodes])
+    return {
+        "episodes": n, "nav_success": nav / n, "nav_success_ci": wilson(nav, n),
+        "ext_success": ext / n, "ext_success_ci": wilson(ext, n),
+        "tte_mean": tte, "tte_mean_ci": tte_ci, "tte_with_failures_mean": tte_all, "tte_with_failures_ci": tte_all_ci,
+        "collisions_per_episode": col, "collisions_per_episode_ci": col_ci, "water_used_mean": water,
+    }  # fmt: skip
+
+
+def compare(a: list[dict], b: list[dict]) -> dict:
+    """The paper's tests: Welch t-test on TTE (failures at the limit), chi-square on both successes."""
+    from scipy import stats
+
+    out = {}
+    ta, tb = [e["tte_at_limit_s"] for e in a], [e["tte_at_limit_s"] for e in b]
+    if np.std(ta) + np.std(tb) > 0:
+        t = stats.ttest_ind(ta, tb, equal_var=False)
+        out["tte_t_test"] = {"t": float(t.statistic), "p": float(t.pvalue)}
+    else:
+        out["tte_t_test"] = {"t": 0.0, "p": 1.0}
+    for key in ("nav_success", "ext_success"):
+        table = np.array([[sum(e[key] for e in a), len(a) - sum(e[key] for e in a)],
+                          [sum(e[key] for e in b), len(b) - sum(e[key] for e in b)]])  # fmt: skip
+        if (table.sum(axis=0) == 0).any():
+            out[f"{key}_chi2"] = {"chi2": 0.0, "p": 1.0}  # both policies all-or-nothing alike
+        else:
+            chi2, p, _, _ = stats.chi2_contingency(table)
+            out[f"{key}_chi2"] = {"chi2": float(chi2), "p": float(p)}
+    return out
+
+
+def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Path, workers: int = 2,
+             record: bool = False, config: EnvConfig | None = None, progress: bool = True) -> dict:  # fmt: skip
+    """Run every policy on episodes ``seed .. seed + episodes - 1``; write results into ``out``."""
+    from tqdm import tqdm
+
+    for p in policies:
+        make_policy(p, 0)  # fail fast on a bad name
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    cfg = config or EnvConfig()
+    jobs = [{"policy": p, "maps": str(maps), "seed": seed + i, "config": cfg,
+             "record": str(out / f"{Path(p).stem}_ep{i:03d}.rrd") if record else None}
+            for p in policies for i in range(episodes)]  # fmt: skip
+    bar = tqdm(total=len(jobs), desc="episodes", unit="ep", disable=not progress)
+    if workers > 1:
+        import multiprocessing as mp
+
+        with mp.get_context("spawn").Pool(workers) as pool:
+            done = []
+            for r in pool.imap_unordered(run_episode, jobs):
+                done.append(r)
+                bar.update(1)
+    else:
+        done = []
+        for j in jobs:
+            done.append(run_episode(j))
+            bar.update(1)
+    bar.close()
+    by_policy = {
+        p: sorted((e for e in done if e["policy"] == p), key=lambda e: e["seed"]) for p in policies
+    }
+    results = {p: summarize(eps) for p, eps in by_policy.items()}
+    for p, eps in by_policy.items():
+        results[p]["per_map"] = {
+            m: summarize([e for e in eps if e["map"] == m]) for m in sorted({e["map"] for e in eps})
+        }
+    if len(policies) == 2:
+        results["tests"] = compare(by_policy[policies[0]], by_policy[policies[1]])
+    results["meta"] = {"maps": str(maps), "episodes": episodes, "seed": seed, "policies": policies,
+                       "pose": cfg.mapping.pose, "fusion": cfg.perception.mode}  # fmt: skip
+    (out / "results.json").write_text(json.dumps(results, indent=2))
+    (out / "episodes.json").write_text(
+        json.dumps([{k: v for k, v in e.items() if k != "path"} for e in done], indent=2)
+    )
+    (out / "results.md").write_text(table(results, policies))
+    plots(by_policy, results, policies, out)
+    return results
+
+
+def table(results: dict, policies: list[str]) -> str:
+    def ci(v, c, pct=False):
+        f = (lambda x: f"{100 * x:.0f} %") if pct else (lambda x: f"{x:.2f}")
+        return f"{f(v)} [{f(c[0])}, {f(c[1])}]" if not math.isnan(v) else "—"
+
+    lines = ["| policy | episodes | navigation success | extinguishing success | TTE s (successes) | "
+             "TTE s (failures at limit) | collisions / episode |", "|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
+    for p in policies:
+        r = results[p]
+        lines.append(f"| {p} | {r['episodes']} | {ci(r['nav_success'], r['nav_success_ci'], True)} | "
+                     f"{ci(r['ext_success'], r['ext_success_ci'], True)} | {ci(r['tte_mean'], r['tte_mean_ci'])} | "
+                     f"{ci(r['tte_with_failures_mean'], r['tte_with_failures_ci'])} | "
+                     f"{ci(r['collisions_per_episode'], r['collisions_per_episode_ci'])} |")  # fmt: skip
+    if "tests" in results:
+        t = results["tests"]
+        lines += ["", f"TTE t-test: t = {t['tte_t_test']['t']:.2f}, p = {t['tte_t_test']['p']:.3g}; "
+                  f"navigation chi-square p = {t['nav_success_chi2']['p']:.3g}; "
+                  f"extinguishing chi-square p = {t['ext_success_chi2']['p']:.3g}"]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def plots(by_policy: dict, results: dict, policies: list[str], out: Path) -> None:
+    """metrics.png (bars with 95 % intervals) and one trajectories PNG per map."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .mapview import render_map
+    from .sim.mapfile import load_map
+
+    fig, axes = plt.subplots(1, 3, figsize=(10, 3), dpi=80)
+    for ax, (key, label) in zip(axes, [("nav_success", "navigation success"), ("ext_success", "extinguishing success"),
+                                       ("collisions_per_episode", "collisions / episode")]):  # fmt: skip
+        vals = [results[p][key] for p in policies]
+        cis = [results[p][key + "_ci"] for p in policies]
+        err = np.abs(np.array([[v - c[0], c[1] - v] for v, c in zip(vals, cis)]).T)
+        ax.bar(
+            policies, vals, yerr=err, capsize=4, color=["tab:blue", "tab:orange"][: len(policies)]
+        )
+        ax.set_title(label)
+    fig.tight_layout()
+    fig.savefig(out / "metrics.png")
+    plt.close(fig)
+    maps = {}
+    for p, eps in by_policy.items():
+        for e in eps:
+            maps.setdefault(e["map_source"], {}).setdefault(
+                f"{p} seed {e['seed']}", np.array(e["path"])
+            )
+    for source, paths in maps.items():
+        spec = load_map(source)
+        render_map(spec, out / f"trajectories_{spec.name}.png", title=f"{spec.name}: trajectories",
+                   trajectories=dict(list(paths.items())[:8]))  # fmt: skip

@@ -1,0 +1,57 @@
+"""fireugv evaluate end to end on a tiny budget, and its statistics against hand computations."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+from fireugv.cli import main
+from fireugv.errors import FireUGVError
+from fireugv.evaluate import compare, make_policy, mean_ci, wilson
+
+
+def test_evaluate_two_policies_writes_results_tables_plots_and_recordings(tmp_path, capsys):
+    out = tmp_path / "eval"
+    rc = main(["evaluate", "--policy", "astar", "--vs", "random", "--maps", str(ROOT / "maps" / "train" / "rooms_a.yaml"),
+               "--episodes", "2", "--seed", "3", "--max-steps", "12", "--workers", "1", "--out", str(out), "--record"])  # fmt: skip
+    assert rc == 0
+    res = json.loads((out / "results.json").read_text())
+    for p in ("astar", "random"):
+        for key in ("nav_success", "ext_success", "tte_mean", "collisions_per_episode", "episodes"):
+            assert key in res[p]
+        assert res[p]["episodes"] == 2 and "nav_success_ci" in res[p]
+    assert {"tte_t_test", "nav_success_chi2", "ext_success_chi2"} <= set(res["tests"])
+    eps = json.loads((out / "episodes.json").read_text())
+    seeds = {p: sorted(e["seed"] for e in eps if e["policy"] == p) for p in ("astar", "random")}
+    assert seeds["astar"] == seeds["random"] == [3, 4], "the same episodes for both policies"
+    assert (out / "metrics.png").stat().st_size > 1000 and list(out.glob("trajectories_*.png"))
+    assert len(list(out.glob("*.rrd"))) == 4
+    assert "| astar | 2 |" in capsys.readouterr().out
+
+
+def test_bad_policy_name_is_a_clear_error():
+    with pytest.raises(FireUGVError, match="expected one of astar, random"):
+        make_policy("greedy", 0)
+    with pytest.raises(FireUGVError, match="DQN"):
+        make_policy("runs/x/best.pt", 0)
+
+
+def test_statistics():
+    lo, hi = wilson(8, 10)
+    assert lo == pytest.approx(0.4902, abs=1e-3) and hi == pytest.approx(0.9433, abs=1e-3)
+    m, (a, b) = mean_ci([1.0, 2.0, 3.0, 4.0])
+    assert m == 2.5 and a == pytest.approx(2.5 - 3.182 * np.std([1, 2, 3, 4], ddof=1) / 2, abs=1e-3)
+    ea = [
+        {"tte_at_limit_s": t, "nav_success": True, "ext_success": True}
+        for t in (10.0, 12.0, 11.0, 9.0)
+    ]
+    eb = [
+        {"tte_at_limit_s": t, "nav_success": s, "ext_success": s}
+        for t, s in ((30.0, False), (28.0, True), (31.0, False), (29.0, False))
+    ]
+    t = compare(ea, eb)
+    assert t["tte_t_test"]["t"] < 0 and t["tte_t_test"]["p"] < 0.01
+    assert 0 < t["ext_success_chi2"]["p"] < 1
