@@ -34,6 +34,7 @@ from fireugv.perception.registration import ThermalRegistration
 from fireugv.sim.mapfile import load_map
 from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera
 from fireugv.sim.world import World
+from fireugv.types import NAV_REACH
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = {"clear": 0.0, "heavy smoke": 0.8}  # uniform density: RGB keeps ~5 % over 3 m, LWIR ~80 %
@@ -43,7 +44,6 @@ FIRES = {
 }  # weak: what a fire is while sprayed out
 CONDITIONS = [(f, s) for f in FIRES for s in SMOKE]
 MIN_FIRE_PX = 8
-NAV_REACH = 0.5
 
 
 def sample_views(world: World, rng: np.random.Generator, n: int) -> list[tuple[Pose2, str]]:

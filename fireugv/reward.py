@@ -13,9 +13,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .config import RewardConfig
-from .types import GroundTruth
-
-NAV_REACH = 0.5  # [m] navigation success: robot edge within this of a burning fire's edge
+from .types import NAV_REACH, GroundTruth
 
 
 def nearest_fire_distance(truth: GroundTruth, distance: Callable | None = None) -> float:

@@ -10,6 +10,10 @@ import numpy as np
 from .geometry import Pose2
 from .grid import GridSpec
 
+NAV_REACH = (
+    0.5  # [m] a fire is reached when the robot's edge is this close to the fire's edge (paper)
+)
+
 
 class Action(IntEnum):
     """The five discrete actions of the robot (``Discrete(5)``)."""

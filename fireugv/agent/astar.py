@@ -163,7 +163,6 @@ class AStarPolicy:
         )
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
-        self._spec = spec
 
     def _blocked(self, b: Belief) -> bool:
         if not self.path:

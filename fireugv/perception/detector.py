@@ -46,7 +46,16 @@ def flame_cue(rgb: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     ).astype(np.float32)
 
 
-class FusedDetector:
+class _Detector:
+    """A detector is built from its config and has one verb, ``detect(rgb, temp) -> (H, W) prob``."""
+
+    mode = ""
+
+    def __init__(self, cfg: PerceptionConfig):
+        self.cfg = cfg
+
+
+class FusedDetector(_Detector):
     """Thermal evidence confirmed by flame colour, or heat no radiator reaches.
 
     Warm and flame-coloured is a fire (even a weak one, in clear air). Warm and not flame-coloured
@@ -56,42 +65,30 @@ class FusedDetector:
 
     mode = "fused"
 
-    def __init__(self, cfg: PerceptionConfig):
-        self.cfg = cfg
-
     def detect(self, rgb: np.ndarray, temp: np.ndarray) -> np.ndarray:
         c = self.cfg
         very_hot = _sigmoid((temp - c.fused_hot_c) / c.hot_scale_c)
         return (thermal_cue(temp, c) * np.maximum(flame_cue(rgb, c), very_hot)).astype(np.float32)
 
 
-class ThermalOnlyDetector:
+class ThermalOnlyDetector(_Detector):
     mode = "thermal_only"
-
-    def __init__(self, cfg: PerceptionConfig):
-        self.cfg = cfg
 
     def detect(self, rgb: np.ndarray, temp: np.ndarray) -> np.ndarray:
         return thermal_cue(temp, self.cfg)
 
 
-class RgbOnlyDetector:
+class RgbOnlyDetector(_Detector):
     mode = "rgb_only"
-
-    def __init__(self, cfg: PerceptionConfig):
-        self.cfg = cfg
 
     def detect(self, rgb: np.ndarray, temp: np.ndarray) -> np.ndarray:
         return flame_cue(rgb, self.cfg)
 
 
-class NoDetector:
+class NoDetector(_Detector):
     """The ablation without camera fire detection: the heat channel stays empty."""
 
     mode = "none"
-
-    def __init__(self, cfg: PerceptionConfig):
-        self.cfg = cfg
 
     def detect(self, rgb: np.ndarray, temp: np.ndarray) -> np.ndarray:
         return np.zeros(rgb.shape[:2], dtype=np.float32)

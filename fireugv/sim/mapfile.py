@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import MapError
 from ..grid import GridSpec
+from ..types import NAV_REACH
 from .walls import Box, cells_to_boxes, rasterize_boxes, segment_box
 
 ROS_KEYS = {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"}
@@ -28,7 +29,6 @@ TOP_KEYS = ROS_KEYS | {
 }  # fmt: skip
 MIN_RES, MAX_RES = 0.005, 1.0
 MAX_EXTENT = 200.0
-NAV_REACH = 0.5  # [m] a fire counts as reached within this distance of its edge
 CLEARANCE_MARGIN = 0.02  # [m] free space for the robot must clear walls by radius + this
 
 
