@@ -142,11 +142,15 @@ def _ratio(a, b):
 
 
 def run(maps: str | Path = ROOT / "maps" / "test", views: int = 24, seed: int = 0, png: str | Path | None = None,
-        perception: PerceptionConfig | None = None) -> dict:  # fmt: skip
-    """Score every mode on every map in ``maps`` (folder or one YAML). Returns the table as a dict."""
+        perception: PerceptionConfig | None = None, thermal_source: str = "render") -> dict:  # fmt: skip
+    """Score every mode on every map in ``maps`` (folder or one YAML). Returns the table as a dict.
+
+    ``thermal_source`` is ``ThermalConfig.source`` (``rgb``: the thermal view reprojected from the
+    RGB frame instead of rendered)."""
     base = perception or PerceptionConfig()
     paths = sorted(Path(maps).glob("*.yaml")) if Path(maps).is_dir() else [Path(maps)]
     cfg = SimConfig()
+    cfg = replace(cfg, thermal=replace(cfg.thermal, source=thermal_source))
     detectors = {m: make_detector(replace(base, mode=m)) for m in MODES}
     # the honest control: a thermal-only detector as insensitive as fused is without flame colour
     hot = replace(base, mode="thermal_only", hot_c=base.fused_hot_c)
@@ -171,7 +175,8 @@ def run(maps: str | Path = ROOT / "maps" / "test", views: int = 24, seed: int = 
             seen = np.zeros(len(f.radius), dtype=bool)
             for pose, _ in poses:
                 world.place_robot(pose)
-                rgb, t = cam.read(world), th.read(world)
+                rgb = cam.read(world)
+                t = th.read(world, rgb)
                 temp, _ = ThermalRegistration.from_frames(rgb, t).register(
                     t.temperature_c, rgb.depth_m
                 )
@@ -215,6 +220,7 @@ def run(maps: str | Path = ROOT / "maps" / "test", views: int = 24, seed: int = 
             "grid_recall": _ratio(a["grid_fires_found"], a["grid_fires_seen"]),
         })  # fmt: skip
     return {"maps": str(maps), "views_per_map": views, "seed": seed, "pose": "ground truth (isolates perception)",
+            "thermal_source": thermal_source,
             "rows": rows, "png": None if example is None else str(png)}  # fmt: skip
 
 
@@ -238,7 +244,8 @@ def write_pngs(world, pose, poses, detectors, base, out: Path) -> None:
         for p, _ in poses + [(pose, "")]:
             world.place_robot(p)
             occ.update(lidar.read(world), p)
-            rgb, t = cam.read(world), th.read(world)
+            rgb = cam.read(world)
+            t = th.read(world, rgb)
             temp, _ = ThermalRegistration.from_frames(rgb, t).register(t.temperature_c, rgb.depth_m)
             prob = det.detect(rgb.rgb, temp)
             heat.update(prob, rgb.depth_m, rgb.intrinsics, rgb.extrinsics, p)
@@ -268,7 +275,8 @@ def write_pngs(world, pose, poses, detectors, base, out: Path) -> None:
 
 
 def table(res: dict) -> str:
-    lines = [f"maps: {res['maps']}, {res['views_per_map']} views per map, pose: {res['pose']}", "",
+    lines = [f"maps: {res['maps']}, {res['views_per_map']} views per map, pose: {res['pose']}, thermal view: "
+             f"{res.get('thermal_source', 'render')}", "",
              "| mode | fires | air | frame precision | frame recall | false alarms on heat sources | grid precision | grid recall |",
              "|---|---|---|---:|---:|---:|---:|---:|"]  # fmt: skip
     for r in res["rows"]:
@@ -284,8 +292,10 @@ def main(argv=None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path)
     ap.add_argument("--png", type=Path, help="folder for one PNG per mode")
+    ap.add_argument("--thermal-source", choices=["render", "rgb"], default="render",
+                    help="ThermalConfig.source: its own render, or reprojected from the RGB frame")  # fmt: skip
     args = ap.parse_args(argv)
-    res = run(args.maps, args.views, args.seed, args.png)
+    res = run(args.maps, args.views, args.seed, args.png, thermal_source=args.thermal_source)
     print(table(res))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

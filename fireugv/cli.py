@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -14,6 +15,7 @@ EPILOG = """examples:
   fireugv maps show maps/test/ring_a.yaml --out ring.png
   fireugv maps generate --kind rooms --seed 7 --out my_rooms.yaml
   fireugv bench world --json out/bench_world.json
+  fireugv bench env --baseline HEAD --out results/bench_env.md   env steps/s now vs the last commit
 """
 
 
@@ -103,15 +105,41 @@ def cmd_bench(args) -> int:
 
 def cmd_evaluate(args) -> int:
     from .config import EnvConfig
+    from .env import with_options
     from .evaluate import evaluate
 
     policies = [args.policy] + ([args.vs] if args.vs else [])
     cfg = EnvConfig(max_steps=args.max_steps)
+    ckpts = [p for p in policies if p.endswith(".pt")]
+    if (
+        ckpts
+    ):  # the env a checkpoint was trained in (its fusion mode, observation), for every policy
+        from .agent.policy import load_checkpoint
+
+        cfg = load_checkpoint(ckpts[0])["run_config"].env
+        cfg = dataclasses.replace(cfg, max_steps=args.max_steps)
+        print(f"env config from {ckpts[0]} (fusion {cfg.perception.mode})")
+    cfg = with_options(cfg, fusion=args.fusion, pose=args.pose, smoke=args.smoke, doors=args.doors)
     res = evaluate(policies, args.maps, args.episodes, args.seed, args.out, workers=args.workers,
                    record=args.record, config=cfg)  # fmt: skip
     print((Path(args.out) / "results.md").read_text())
     print(f"wrote {args.out}/results.json, results.md, metrics.png, trajectories_*.png")
     return 0 if res else 1
+
+
+def cmd_train(args) -> int:
+    from .train import Trainer, load_run_config
+
+    overrides = {"train": {k: v for k, v in (("steps", args.steps), ("seed", args.seed),
+                 ("n_envs", args.n_envs), ("eval_every", args.eval_every)) if v is not None}}  # fmt: skip
+    cfg = load_run_config(args.config, overrides)
+    res = Trainer(cfg, args.out, resume=args.resume).run()
+    print(f"trained {res['step']} steps, {res['episodes']} episodes; best eval (extinguished, "
+          f"navigation) on {cfg.train.eval_maps}: {res['best']}")  # fmt: skip
+    print(
+        f"wrote {args.out}/: config.yaml meta.json train.csv eval.csv best.pt checkpoints/ learning_curve.png"
+    )
+    return 0
 
 
 def cmd_replay(args) -> int:
@@ -169,7 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
         "evaluate", help="run policies on fixed-seed episodes: paper metrics, tests, table, PNGs"
     )
     p.add_argument(
-        "--policy", required=True, help="astar, random (or a checkpoint .pt once the DQN exists)"
+        "--policy", required=True, help="astar, random, or a DQN checkpoint (runs/X/best.pt)"
     )
     p.add_argument(
         "--vs", help="a second policy on the same episodes (adds the t-test and chi-square tests)"
@@ -185,7 +213,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--record", action="store_true", help="write one Rerun .rrd per episode into --out"
     )
+    p.add_argument("--fusion", choices=["fused", "thermal_only", "rgb_only", "none"],
+                   help="detector mode (default: fused, or the checkpoint's)")  # fmt: skip
+    p.add_argument("--pose", choices=["kiss_icp", "ground_truth", "wheel_odometry"],
+                   help="pose source (default kiss_icp; ground_truth is the labelled oracle)")  # fmt: skip
+    p.add_argument(
+        "--smoke", type=float, help="smoke emission multiplier (1 = the map's; 3 = heavy)"
+    )
+    p.add_argument("--doors", choices=["map", "random", "open", "closed"],
+                   help="door behaviour (default: as the map says)")  # fmt: skip
     p.set_defaults(fn=cmd_evaluate)
+
+    p = sub.add_parser(
+        "train",
+        help="train the DQN (+PER): checkpoints, CSV logs, periodic eval on maps/val, resume",
+    )
+    p.add_argument("--config", default="configs/paper.yaml",
+                   help="run preset (configs/paper.yaml, no_per.yaml, no_fusion.yaml, lidar_only.yaml)")  # fmt: skip
+    p.add_argument("--steps", type=int, help="env steps (default: the config's, 300000)")
+    p.add_argument("--out", default="runs/paper", help="run folder")
+    p.add_argument(
+        "--resume", action="store_true", help="continue the run in --out from its last checkpoint"
+    )
+    p.add_argument("--seed", type=int, help="run seed (default: the config's, 0)")
+    p.add_argument("--n-envs", type=int, help="env worker processes (default 2)")
+    p.add_argument(
+        "--eval-every", type=int, help="env steps between evaluations on maps/val (0 = never)"
+    )
+    p.set_defaults(fn=cmd_train)
 
     p = sub.add_parser("replay", help="open an episode recording (.rrd) in the Rerun viewer")
     p.add_argument("file", help=".rrd file written by --record")
@@ -194,7 +249,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "bench", help="run a benchmark from benchmarks/ (e.g. `fireugv bench world --json x.json`)"
     )
-    p.add_argument("name", help="world")
+    p.add_argument("name", choices=["world", "slam", "fusion", "env", "agent"],
+                   help="benchmarks/bench_NAME.py: world (sim and sensor timings), slam, fusion "
+                   "(detection quality), env (env steps/s per variant and per-stage profile), agent "
+                   "(replay, learner options, training steps/s, SB3 side by side)")  # fmt: skip
     p.add_argument("rest", nargs=argparse.REMAINDER, help="arguments for the benchmark")
     p.set_defaults(fn=cmd_bench)
     return ap

@@ -191,6 +191,10 @@ class ThermalConfig:
     """[px] optical blur"""
     max_temperature: float = 650.0
     """[degC] the sensor saturates here"""
+    source: str = "render"
+    """where its view of the scene comes from: ``render`` (its own render) or ``rgb`` (the RGB
+    frame's depth and segmentation reprojected: one render per step, silhouettes within 0.4 px;
+    ``sim.sensors.RgbReprojection``)"""
 
 
 @dataclass(frozen=True)
@@ -429,3 +433,120 @@ class EnvConfig:
     """[steps] an episode is truncated here (the paper's limit)"""
     camera_period: int = 1
     """[steps] the cameras and the heat grid update every this many steps (LiDAR every step)"""
+
+
+@dataclass(frozen=True)
+class DQNConfig:
+    """The Q-network and its learner (``fireugv.agent``): the paper's values by default."""
+
+    hidden: int = 512
+    """[-] units of the fully connected layer"""
+    dueling: bool = False
+    """value and advantage heads (Wang et al. 2016) instead of one Q head"""
+    double: bool = False
+    """Double DQN targets: the online net picks the next action, the target net values it"""
+    n_step: int = 1
+    """[steps] n-step returns (1 = the paper's one-step targets)"""
+    gamma: float = 0.99
+    """[-] discount"""
+    lr: float = 1e-4
+    """[-] Adam learning rate"""
+    adam_eps: float = 1e-8
+    """[-] Adam epsilon (torch's default; the paper names none)"""
+    batch_size: int = 32
+    """[transitions] per gradient step"""
+    target_update: int = 1000
+    """[env steps] the target network is copied from the online one this often"""
+    grad_clip: float = 10.0
+    """[-] max global gradient norm"""
+    huber_delta: float = 1.0
+    """[-] Huber loss: quadratic within this TD error, linear outside"""
+    eps_start: float = 1.0
+    """[-] exploration epsilon at step 0"""
+    eps_end: float = 0.1
+    """[-] ... decayed exponentially (geometrically) to this"""
+    eps_steps: int = 200_000
+    """[env steps] ... over this many steps, then held"""
+    eval_epsilon: float = 0.0
+    """[-] epsilon of the greedy policy when evaluated"""
+
+
+@dataclass(frozen=True)
+class ReplayConfig:
+    """Experience replay (``fireugv.agent.replay``)."""
+
+    kind: str = "per"
+    """``per`` (proportional prioritized, Schaul et al. 2016) or ``uniform`` (the ablation)"""
+    capacity: int = 50_000
+    """[transitions] buffer size"""
+    alpha: float = 0.6
+    """[-] priority exponent"""
+    beta0: float = 0.4
+    """[-] importance-sampling exponent at the start ..."""
+    beta1: float = 1.0
+    """[-] ... annealed linearly to this at the end of training"""
+    eps: float = 1e-6
+    """[-] added to |TD error| so no transition has zero priority"""
+    beta_steps: int = 0
+    """[env steps] length of the beta annealing; 0 = the run's ``train.steps`` (resolved when the run
+    starts and saved, so a resumed run with a longer budget keeps its schedule)"""
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """How the learner runs on this CPU (speed only: the maths is the same)."""
+
+    bf16: bool = False
+    """``torch.autocast("cpu", bfloat16)`` for the forward passes (AMX)"""
+    channels_last: bool = False
+    """NHWC memory format for the convolutions"""
+    compile: bool = False
+    """``torch.compile`` the Q-network"""
+    threads: int = 1
+    """[-] torch intra-op threads of the learner (the env workers use the other cores)"""
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """The training run (``fireugv.train``)."""
+
+    steps: int = 300_000
+    """[env steps] training budget"""
+    seed: int = 0
+    """[-] seeds the env streams, exploration, replay sampling and the network's initialisation"""
+    maps: str = "maps/train"
+    """map set the agent trains on"""
+    eval_maps: str = "maps/val"
+    """map set of the periodic evaluation (never maps/test)"""
+    n_envs: int = 2
+    """[-] env worker processes collecting in parallel with the learner"""
+    learning_starts: int = 5_000
+    """[env steps] random-policy warm-up before the first gradient step"""
+    train_freq: int = 4
+    """[env steps] one gradient step per this many env steps"""
+    log_every: int = 1_000
+    """[env steps] a row of train.csv"""
+    eval_every: int = 25_000
+    """[env steps] periodic evaluation on ``eval_maps`` (0 = never)"""
+    eval_episodes: int = 6
+    """[episodes] per periodic evaluation"""
+    checkpoint_every: int = 10_000
+    """[env steps] atomic checkpoint (model, optimizer, replay, schedules, RNG states)"""
+    save_replay: bool = True
+    """keep the replay buffer in the checkpoint so a resumed run continues exactly"""
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A training run: the env, the agent, its replay, the learner's speed options, the loop."""
+
+    env: EnvConfig = field(default_factory=EnvConfig)
+    dqn: DQNConfig = field(default_factory=DQNConfig)
+    replay: ReplayConfig = field(default_factory=ReplayConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+
+def from_dict(cls: type, data: dict[str, Any]) -> Any:
+    """Rebuild a config saved with ``to_dict`` (unknown or mistyped fields raise ``ConfigError``)."""
+    return override(cls(), data, cls.__name__)

@@ -16,7 +16,7 @@ Actions: ``Discrete(5)`` = forward, turn_left, turn_right, idle, spray (``fireug
 
 Reward (``fireugv.reward``, weights in ``RewardConfig``): +1 for reducing the distance to the nearest
 burning fire, +5 per fire extinguished, -0.1 per step, -1 per collision; optionally geodesic
-potential-based progress.
+potential-based progress (path lengths round the static building, ``fireugv.geodesic``).
 
 Episode end: terminated when every fire is out; truncated after ``max_steps`` (500).
 
@@ -36,6 +36,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig
+from .geodesic import GeodesicDistance
 from .mapping.occupancy import OccupancyGrid
 from .mapping.odometry import make_pose_estimator
 from .observation import ObservationBuilder
@@ -86,6 +87,7 @@ class FireUGVEnv(gym.Env):
             load_map(p, c.sim.robot.radius) for p in map_paths(maps)
         ]  # all validated up front
         self._worlds: dict[int, World] = {}
+        self._paths: dict[int, GeodesicDistance] = {}  # per map, for geodesic shaping
         self.lidar, self.camera = Lidar2D(c.sim.lidar), RgbdCamera(c.sim.camera)
         self.thermal, self.wheel = ThermalCamera(c.sim.thermal), WheelOdometry(c.sim.odometry)
         self.pose_est = make_pose_estimator(c.mapping)
@@ -113,6 +115,7 @@ class FireUGVEnv(gym.Env):
             index, World(self.specs[index], self.cfg.sim)
         )
         self.truth = self.world.reset(seed=int(self.np_random.integers(2**31)))
+        self.distance = self._fire_distance(index)
         for s in (self.lidar, self.camera, self.thermal, self.wheel):
             s.reset(self.world)
         self.pose_est.reset()
@@ -128,7 +131,7 @@ class FireUGVEnv(gym.Env):
         before = self.truth
         self.truth = self.world.step(int(action))
         obs = self._sense()
-        total, terms = reward(before, self.truth, self.cfg.reward)
+        total, terms = reward(before, self.truth, self.cfg.reward, self.distance)
         terminated, truncated = episode_end(self.truth, self.cfg.max_steps)
         self._record(self.truth)
         return obs, total, terminated, truncated, self._info(terms)
@@ -159,8 +162,9 @@ class FireUGVEnv(gym.Env):
         self.last_scan = scan
         self.pose_estimate = self.pose_est.update(scan, odom, truth.robot_pose)
         self.occupancy.update(scan, self.pose_estimate)
-        if truth.step % self.cfg.camera_period == 0:
-            rgb, th = self.camera.read(w), self.thermal.read(w)
+        if self.detector.sees and truth.step % self.cfg.camera_period == 0:
+            rgb = self.camera.read(w)
+            th = self.thermal.read(w, rgb)
             if self._registration is None:
                 self._registration = ThermalRegistration.from_frames(rgb, th)
             temp, _ = self._registration.register(th.temperature_c, rgb.depth_m)
@@ -171,6 +175,18 @@ class FireUGVEnv(gym.Env):
         obs = self.builder.build(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
                                  self.pose_estimate, (odom.v, odom.w))  # fmt: skip
         return obs.as_dict()
+
+    def _fire_distance(self, index: int):
+        """The reward's distance to a fire: None (the straight line) or, for geodesic shaping, path
+        lengths around the map's static obstacles (the graph built once per map, fields per episode)."""
+        if self.cfg.reward.shaping != "geodesic":
+            return None
+        if index not in self._paths:
+            self._paths[index] = GeodesicDistance(
+                self.world.static_occupancy(), self.world.spec.grid, self.cfg.sim.robot.radius
+            )
+        self._paths[index].reset(self.truth.fires.position)
+        return self._paths[index].distance
 
     def _record(self, truth) -> None:
         m = self.metrics

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -30,10 +31,20 @@ def make_policy(name: str, seed: int):
     if name == "random":
         return RandomPolicy(seed)
     if Path(name).suffix == ".pt":
-        raise FireUGVError(f"{name}: checkpoint policies need the DQN (issue 5), not available yet")
+        from .agent.policy import DQNPolicy
+
+        return DQNPolicy(name, seed=seed)
     raise FireUGVError(
         f"--policy {name!r}: expected one of {', '.join(POLICIES)} or a checkpoint .pt"
     )
+
+
+def _one_thread() -> None:
+    """Pool workers: one thread each for OpenCV and torch (a worker per core, no oversubscription)."""
+    import cv2
+
+    cv2.setNumThreads(1)
+    os.environ["OMP_NUM_THREADS"] = "1"  # read by torch when a checkpoint policy imports it
 
 
 def run_episode(job: dict) -> dict:
@@ -106,11 +117,13 @@ def summarize(episodes: list[dict]) -> dict:
     tte_all, tte_all_ci = mean_ci([e["tte_at_limit_s"] for e in episodes])
     col, col_ci = mean_ci([e["collisions"] for e in episodes])
     water, _ = mean_ci([e["water_used"] for e in episodes])
+    ret, _ = mean_ci([e["return"] for e in episodes])
     return {
         "episodes": n, "nav_success": nav / n, "nav_success_ci": wilson(nav, n),
         "ext_success": ext / n, "ext_success_ci": wilson(ext, n),
         "tte_mean": tte, "tte_mean_ci": tte_ci, "tte_with_failures_mean": tte_all, "tte_with_failures_ci": tte_all_ci,
         "collisions_per_episode": col, "collisions_per_episode_ci": col_ci, "water_used_mean": water,
+        "return_mean": ret,
     }  # fmt: skip
 
 
@@ -153,7 +166,7 @@ def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Pat
     if workers > 1:
         import multiprocessing as mp
 
-        with mp.get_context("spawn").Pool(workers) as pool:
+        with mp.get_context("spawn").Pool(workers, initializer=_one_thread) as pool:
             done = []
             for r in pool.imap_unordered(run_episode, jobs):
                 done.append(r)

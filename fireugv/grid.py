@@ -65,6 +65,23 @@ class GridSpec:
         rc = np.stack([np.clip(row, 0, self.height - 1), np.clip(col, 0, self.width - 1)], axis=-1)
         return rc, inside
 
+    def flat_cells(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Flat indices of the cells of world points given as coordinate arrays (no stacking).
+
+        Parameters
+        ----------
+        x, y : (...,) float64 [m], world frame.
+
+        Returns
+        -------
+        cells : (k,) int64 ``row * width + col`` of the points inside the grid, in order.
+        inside : (...,) bool, which points those are (the same cells as ``world_to_cell``).
+        """
+        col = np.floor((x - self.origin_x) / self.resolution)
+        row = np.floor((y - self.origin_y) / self.resolution)
+        inside = (col >= 0) & (col < self.width) & (row >= 0) & (row < self.height)
+        return (row[inside] * self.width + col[inside]).astype(np.int64), inside
+
     def cell_to_world(self, rc: np.ndarray) -> np.ndarray:
         """(..., 2) ``(row, col)`` -> (..., 2) [m] world centres of those cells."""
         rc = np.asarray(rc, dtype=np.float64)

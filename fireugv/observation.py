@@ -79,17 +79,20 @@ class ObservationBuilder:
 
     def _border(self, crop: np.ndarray, heat_u8: np.ndarray, spec: GridSpec, pose: Pose2) -> None:
         """Draw heat believed outside the window on the border pixel along its bearing."""
-        hot = np.flatnonzero(heat_u8 >= int(self.cfg.heat_threshold * 255))
-        if not len(hot):
+        # cells >= the threshold (OpenCV's scans are several times faster than NumPy's here)
+        _, hot = cv2.threshold(
+            heat_u8, int(self.cfg.heat_threshold * 255) - 1, 255, cv2.THRESH_BINARY
+        )
+        if not cv2.countNonZero(hot):
             return
-        rc = np.stack(np.unravel_index(hot, spec.shape), axis=1)
+        rc = cv2.findNonZero(hot).reshape(-1, 2)[:, ::-1]  # (col, row) -> (row, col), row-major
         rel = Pose2(pose.x, pose.y, pose.yaw).inverse().transform(spec.cell_to_world(rc))
         half = self.cfg.size * self.cfg.cell / 2
         out = (np.abs(rel[:, 0]) > half) | (np.abs(rel[:, 1]) > half)
         if not out.any():
             return
         bearing = np.arctan2(rel[out, 1], rel[out, 0])
-        value = heat_u8.ravel()[hot[out]]
+        value = heat_u8[rc[out, 0], rc[out, 1]]
         gap = np.abs((self._ring_bearing[None, :] - bearing[:, None] + np.pi) % (2 * np.pi) - np.pi)
         nearest = np.argmin(gap, axis=1)
         pix = self._ring[nearest]

@@ -23,6 +23,7 @@ entity                      archetype          meaning
 ``world/fires``             Points2D           fires: radius, colour by intensity (grey when out)
 ``world/doors``             LineStrips2D       door leaves, green when open, red when closed
 ``world/carts``             LineStrips2D       cart outlines
+``world/lidar``             Points2D           LiDAR returns, drawn through the true pose
 ``robot/pose_true``         Arrows2D           true pose (heading arrow)
 ``robot/pose_est``          Arrows2D           estimated pose, shown in the world frame
 ``robot/trajectory_true``   LineStrips2D       true trajectory so far
@@ -59,6 +60,7 @@ from .geometry import Pose2
 from .types import Action
 
 TIMELINE = "step"
+LIDAR_DOT_M = 0.04  # [m] radius of a drawn LiDAR return
 _INSTALL_HINT = "rerun-sdk is needed for recordings: pip install 'rerun-sdk==0.41.*'"
 
 
@@ -144,6 +146,7 @@ class RerunRecorder:
         rec.set_time(TIMELINE, sequence=int(truth.step))
         self._log_fires(truth.fires)
         self._log_actors(world, truth)
+        self._log_scan(env.last_scan, truth.robot_pose)
         pose_est = self._start.compose(env.pose_estimate)  # SLAM map frame -> world frame
         self._log_pose("true", truth.robot_pose, self._traj_true, (40, 120, 255))
         self._log_pose("est", pose_est, self._traj_est, (255, 160, 0))
@@ -191,6 +194,12 @@ class RerunRecorder:
         ]
         self.rec.log("world/carts", rr.LineStrips2D(_closed(carts), colors=(160, 80, 200)))
 
+    def _log_scan(self, scan, pose: Pose2) -> None:
+        """The scan's returns (robot frame; no-return beams left out) in the world view."""
+        points = self._px(pose.transform(scan.points()))
+        radii = LIDAR_DOT_M / self._grid.resolution
+        self.rec.log("world/lidar", self._rr.Points2D(points, radii=radii, colors=(0, 220, 220)))
+
     def _log_pose(self, which: str, pose: Pose2, traj: list, color) -> None:
         rr = self._rr
         origin = self._px(np.array([[pose.x, pose.y]]))
@@ -224,7 +233,8 @@ def read_recording(path: str | Path) -> dict:
     -------
     dict with ``path`` (str), ``application_id`` (str), ``entities`` (sorted list of entity paths,
     without the leading ``/``, internal ``__...`` ones left out), ``steps`` (sorted list of the
-    ``step`` timeline's values), ``n_steps`` (their count) and ``rows`` (entity -> rows logged).
+    ``step`` timeline's values), ``n_steps`` (their count), ``rows`` (entity -> rows logged) and
+    ``entity_steps`` (entity -> sorted list of the steps it has data at; static entities have none).
     """
     path = _check_rrd(path)
     from rerun.chunk import RrdReader
@@ -234,16 +244,18 @@ def read_recording(path: str | Path) -> dict:
     if not recordings:
         raise FireUGVError(f"{path}: expected a Rerun recording, found none in the file")
     rows: dict[str, int] = {}
-    steps: set[int] = set()
+    entity_steps: dict[str, set[int]] = {}
     for chunk in reader.stream(store=recordings[0]):
         entity = chunk.entity_path.lstrip("/")
         if entity.startswith("__"):
             continue
         rows[entity] = rows.get(entity, 0) + chunk.num_rows
+        at = entity_steps.setdefault(entity, set())
         if TIMELINE in chunk.timeline_names:
-            steps.update(
+            at.update(
                 v for v in chunk.to_record_batch().column(TIMELINE).to_pylist() if v is not None
             )
+    steps = set().union(*entity_steps.values())
     return {
         "path": str(path),
         "application_id": recordings[0].application_id,
@@ -251,6 +263,7 @@ def read_recording(path: str | Path) -> dict:
         "steps": sorted(steps),
         "n_steps": len(steps),
         "rows": rows,
+        "entity_steps": {e: sorted(at) for e, at in entity_steps.items()},
     }
 
 

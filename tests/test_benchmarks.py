@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import sys
 
+import numpy as np
+import pytest
 from conftest import DATA, ROOT
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -59,3 +61,77 @@ def test_bench_fusion_runs_small(tmp_path):
     assert sorted(p.name for p in tmp_path.glob("*.png")) == [
         f"fusion_{m}.png" for m in sorted(bench_fusion.MODES)
     ]
+
+
+def test_bench_env_runs_small(tmp_path):
+    import bench_env
+
+    res = bench_env.run(maps=ROOT / "maps" / "train" / "corridor_a.yaml", steps=4, repeats=1,
+                        pin=False, baseline="HEAD", thermal_views=2)  # fmt: skip
+    for impl in ("current", "baseline"):
+        for name in ("full", "ground_truth_pose", "fusion_none", "vector_2_workers"):
+            assert res["rows"][impl][name]["steps_per_s"] > 0
+    assert res["rows"]["current"]["full_thermal_rgb"]["steps_per_s"] > 0
+    stages = dict(res["profiles"]["current"]["rows"])
+    for stage in ("world.step", "lidar read", "pose update (kiss-icp)", "camera read (RGB-D)",
+                  "thermal read", "registration", "detector", "heat-grid update"):  # fmt: skip
+        assert stages[stage] > 0, stage
+    assert 0 <= res["thermal_rgb"]["other_body"] < 0.1
+    assert "| (a) full perception" in bench_env.table(res)
+    out, md = tmp_path / "b.json", tmp_path / "b.md"
+    bench_env.main(["--maps", str(DATA / "box_room.yaml"), "--steps", "3", "--repeats", "1",
+                    "--no-vector", "--thermal-views", "0", "--all-cores", "--json", str(out),
+                    "--out", str(md)])  # fmt: skip
+    assert json.loads(out.read_text())["steps"] == 3
+    assert "| (b) ground-truth pose (oracle) |" in md.read_text()
+
+
+def test_bench_agent_runs_quick(tmp_path):
+    import bench_agent
+
+    quick = {k: v for k, v in bench_agent.QUICK.items() if not k.startswith(("sb3", "eval"))}
+    res = bench_agent.run(parts=("learner", "train"), **quick)
+    rows = res["learner"]["variants"]
+    assert rows["compile"] == {"skipped": "--no-compile"}
+    for name in ("fp32 (default)", "bf16", "channels_last", "threads 2", "fused Adam*"):
+        assert rows[name]["updates_per_s"] > 0
+        assert abs(rows[name]["loss_first"] - rows["fp32 (default)"]["loss_first"]) < 0.05
+    assert res["learner"]["onednn_bf16"], "ONEDNN_VERBOSE listed the kernels of a bf16 update"
+    (run,) = res["train"]
+    assert bench_agent.ReachedStepAsInt._fix({"reached_step": None})["reached_step"] == -1
+    assert run["steps"] >= quick["train_steps"] and run["updates"] > 0
+    assert run["learning_steps_per_s"] > 0 and run["protocol_minutes"] > 0
+    text = bench_agent.table(res)
+    assert "| fp32 (default) |" in text and "| fireugv per, 1 worker(s) |" in text
+    out = tmp_path / "b.json"
+    bench_agent.main(
+        ["--quick", "--parts", "replay", "--json", str(out), "--out", str(tmp_path / "b.md")]
+    )
+    replay = json.loads(out.read_text())["replay"]
+    assert replay["per"]["ready"] > 0 and replay["uniform"]["update_priorities_us"] >= 0
+    assert replay["per"]["nbytes"] > replay["per"]["capacity"] * 2 * 64 * 64
+    assert "| per |" in (tmp_path / "b.md").read_text()
+
+
+def test_bench_agent_sb3_side(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    import bench_agent
+    import gymnasium as gym
+
+    from fireugv.agent.networks import QNetwork
+
+    env = bench_agent.make_sb3_env(str(ROOT / "maps" / "val"), max_steps=5)
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    assert env.observation_space["grid"] == gym.spaces.Box(0, 255, (2, 64, 64), np.uint8)
+    env.close()
+    run = bench_agent.sb3_speed(48, 24, 1, 0, tmp_path)
+    assert run["steps"] == 48 and run["updates"] > 0
+    assert run["replay_nbytes"] > 2 * run["buffer_size"] * 2 * 64 * 64, "obs and next_obs stored"
+    policy = bench_agent.SB3Policy(run["path"])
+    ours = sum(p.numel() for p in QNetwork().parameters())
+    assert sum(p.numel() for p in policy.model.q_net.parameters()) == ours, "the same network"
+    ep = bench_agent.eval_episode({"name": "sb3", "kind": "sb3", "path": run["path"],
+                                   "maps": str(ROOT / "maps" / "val"), "map": "cross_a", "seed": 1,
+                                   "max_steps": 3})  # fmt: skip
+    assert ep["steps"] == 3 and not ep["ext_success"]

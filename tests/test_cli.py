@@ -20,6 +20,8 @@ def test_help_explains_every_command():
         ["demo", "--help"],
         ["bench", "--help"],
         ["replay", "--help"],
+        ["train", "--help"],
+        ["evaluate", "--help"],
     ):
         out = subprocess.run(
             [sys.executable, "-m", "fireugv.cli", *argv], capture_output=True, text=True
@@ -84,3 +86,31 @@ def test_scripted_driver_puts_out_a_fire_in_view():
             break
     assert t.fires.n_burning == 0 and t.step < 120
     w.close()
+
+
+def test_train_then_evaluate_the_checkpoint_against_astar(tmp_path, capsys):
+    from test_train import TINY_MAP
+
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump({
+        "env": {"max_steps": 20, "mapping": {"pose": "ground_truth"}},
+        "replay": {"capacity": 500}, "dqn": {"batch_size": 8},
+        "train": {"maps": str(maps), "learning_starts": 20, "log_every": 20, "checkpoint_every": 40},
+    }))  # fmt: skip
+    run = tmp_path / "run"
+    argv = ["train", "--config", str(cfg), "--steps", "40", "--out", str(run), "--n-envs", "1",
+            "--eval-every", "0"]  # fmt: skip
+    assert main(argv) == 0
+    assert main(argv) == 2  # the run exists: refused without --resume, nothing overwritten
+    assert "pass --resume" in capsys.readouterr().err
+    assert main([*argv[:4], "60", *argv[5:], "--resume"]) == 0
+    ev = tmp_path / "ev"
+    assert main(["evaluate", "--policy", str(run / "checkpoints" / "last.pt"), "--vs", "astar",
+                 "--maps", str(maps), "--episodes", "1", "--workers", "1", "--out", str(ev),
+                 "--max-steps", "20"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "env config from" in out and "| astar |" in out and "last.pt |" in out, out
+    assert (ev / "results.json").is_file()

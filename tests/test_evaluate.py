@@ -35,7 +35,7 @@ def test_evaluate_two_policies_writes_results_tables_plots_and_recordings(tmp_pa
 def test_bad_policy_name_is_a_clear_error():
     with pytest.raises(FireUGVError, match="expected one of astar, random"):
         make_policy("greedy", 0)
-    with pytest.raises(FireUGVError, match="DQN"):
+    with pytest.raises(FireUGVError, match="runs/x/best.pt: checkpoint not found"):
         make_policy("runs/x/best.pt", 0)
 
 

@@ -48,6 +48,17 @@ def cells(grid: OccupancyGrid, xs, ys) -> tuple[np.ndarray, np.ndarray]:
     return rc[:, 0], rc[:, 1]
 
 
+def test_flat_cells_are_world_to_cell_of_the_inside_points():
+    spec = OccupancyGrid(CFG).spec
+    xy = np.random.default_rng(0).uniform(-14.0, 14.0, (2000, 2))  # some outside the 24 m grid
+    xy[:3] = [[spec.origin_x, spec.origin_y], [-spec.origin_x, 0.0], [0.0, 1e9]]  # edges, far off
+    rc, inside = spec.world_to_cell(xy)
+    flat, inside_flat = spec.flat_cells(xy[:, 0], xy[:, 1])
+    np.testing.assert_array_equal(inside_flat, inside)
+    np.testing.assert_array_equal(flat, rc[inside, 0] * spec.width + rc[inside, 1])
+    assert 0 < inside.sum() < len(xy)
+
+
 def test_grid_marks_wall_occupied_and_corridor_free():
     start = Pose2(5.0, 1.5, 0.0)  # the map frame: x along the corridor, y = 0 on its axis
     world, lidar = scanning_world(corridor(), start)

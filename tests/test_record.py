@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import cv2
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import fireugv  # noqa: F401  registers FireUGV-v0
@@ -15,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 N_STEPS = 10
 EXPECTED = {
     "maps/true", "maps/occupancy", "maps/heat",
-    "world/walls", "world/fires", "world/doors", "world/carts",
+    "world/walls", "world/fires", "world/doors", "world/carts", "world/lidar",
     "robot/pose_true", "robot/pose_est", "robot/trajectory_true", "robot/trajectory_est",
     "sensors/rgb", "sensors/thermal", "sensors/fused",
     "agent/action", "agent/action_name",
@@ -56,6 +58,31 @@ def test_recording_reads_back_with_the_entity_tree(rrd):
     assert summary["steps"] == list(range(N_STEPS + 1))  # reset is step 0
     assert summary["n_steps"] == N_STEPS + 1
     assert summary["application_id"] == "fireugv"
+    assert summary["entity_steps"]["world/lidar"] == list(range(N_STEPS + 1))  # a scan every step
+
+
+def test_lidar_returns_land_on_the_walls(rrd):
+    """Each step's ``world/lidar`` points, in the world view's pixels, lie on the true map's walls."""
+    from rerun.chunk import RrdReader
+
+    from fireugv.sim.mapfile import load_map
+
+    walls = (
+        load_map(ROOT / "maps/train/corridor_a.yaml").occupancy[::-1].astype(np.uint8)
+    )  # north up
+    near = cv2.dilate(walls, np.ones((5, 5), np.uint8)).astype(bool)  # within 2 px (0.1 m)
+    reader = RrdReader(rrd)
+    scans = {}
+    for chunk in reader.stream(store=reader.recordings()[0]):
+        if chunk.entity_path.lstrip("/") == "world/lidar":
+            batch = chunk.to_record_batch()
+            steps = batch.column("step").cast("int64").to_pylist()
+            scans.update(zip(steps, batch.column("Points2D:positions").to_pylist()))
+    assert sorted(scans) == list(range(N_STEPS + 1))
+    for step, points in scans.items():
+        col, row = np.floor(np.array(points)).astype(int).T
+        assert len(col) > 100, step  # 180 beams, few lost
+        assert near[row.clip(0, near.shape[0] - 1), col.clip(0, near.shape[1] - 1)].mean() > 0.9
 
 
 def test_null_recorder_writes_nothing(tmp_path, monkeypatch):

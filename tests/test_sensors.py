@@ -10,6 +10,7 @@ import pytest
 from conftest import corridor, make_map
 
 from fireugv.config import CameraConfig, LidarConfig, OdometryConfig, ThermalConfig
+from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
 from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 from fireugv.sim.world import World
@@ -149,6 +150,42 @@ def test_thermal_camera_is_a_separate_lower_resolution_camera(world):
     offset = np.linalg.norm(t.extrinsics[:3, 3] - f.extrinsics[:3, 3])
     assert 0.01 <= offset <= 0.10, "mounted a few centimetres from the RGB camera"
     assert not np.allclose(t.intrinsics, f.intrinsics)
+
+
+def test_thermal_view_reprojected_from_rgb_agrees_with_its_own_render():
+    w = fire_scene()
+    w.set_fires(np.array([[7.0, 2.0], [5.0, 1.0]]), np.array([0.3, 0.25]), np.array([0.8, 0.5]))
+    cam = RgbdCamera(CameraConfig(noise_std=0.0))
+    own = ThermalCamera(ThermalConfig(noise_std=0.0))
+    rgb_view = ThermalCamera(ThermalConfig(noise_std=0.0, source="rgb"))
+    for s in (cam, own, rgb_view):
+        s.reset(w)
+    for pose in (Pose2(7.0, 0.6, math.pi / 2), Pose2(2.5, 1.5, 0.0), Pose2(4.0, 2.0, -0.6)):
+        w.place_robot(pose)
+        f = cam.read(w)
+        depth_a, seg_a, eye_a = own.view.see(w)
+        depth_b, seg_b, eye_b = rgb_view.view.see(w, f)
+        np.testing.assert_allclose(eye_a, eye_b)
+        assert (seg_a == seg_b).mean() > 0.95
+        same = seg_a == seg_b
+        np.testing.assert_allclose(depth_a[same], depth_b[same], rtol=0.1, atol=0.05)
+        a, b = own.read(w), rgb_view.read(w, f)
+        assert abs(a.temperature_c.max() - b.temperature_c.max()) < 30.0
+        assert np.median(np.abs(a.temperature_c - b.temperature_c)) < 0.5
+    with pytest.raises(ValueError, match="needs the RGB frame"):
+        rgb_view.read(w)
+    w.close()
+
+
+def test_thermal_view_from_rgb_needs_a_camera_beside_it(world):
+    cam = RgbdCamera(CameraConfig())
+    tilted = ThermalCamera(ThermalConfig(source="rgb", pitch_deg=-20.0))
+    for s in (cam, tilted):
+        s.reset(world)
+    with pytest.raises(ConfigError, match="pitch"):
+        tilted.read(world, cam.read(world))
+    with pytest.raises(ConfigError, match="thermal.source"):
+        ThermalCamera(ThermalConfig(source="lwir"))
 
 
 def test_smoke_is_emitted_diffuses_and_stays_out_of_walls():

@@ -53,6 +53,13 @@ class AStarConfig:
     """[m] look-ahead distance along the path"""
     replan_every: int = 4
     """[steps] replan at least this often"""
+    bump_memory: int = 80
+    """[steps] a spot where the robot pushed without moving stays an obstacle this long"""
+    commit: bool = True
+    """keep an exploration goal until it is reached or stops being a frontier (no zig-zag between
+    two frontiers whose path lengths take turns at being the shortest)"""
+    goal_reached: float = 0.4
+    """[m] an exploration goal this close counts as reached"""
 
 
 class AStarPolicy:
@@ -71,6 +78,10 @@ class AStarPolicy:
         self.age = 0
         self.last_pose = None
         self.stuck = 0
+        self.bumps: list[tuple[float, float, int]] = []  # (x, y, expiry step): felt, not mapped
+        self.t = 0
+        self.escape = 0  # turn direction (+1 left, -1 right) while getting the front clear, else 0
+        self.escape_steps = 0
 
     def act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
@@ -82,12 +93,15 @@ class AStarPolicy:
                 if abs(bearing) <= c.spray_cone:
                     return int(Action.SPRAY)
                 return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+        self.t += 1
         self._track_stuck(pose)
         if self.stuck >= 3:  # pushing against something the map has not caught: turn away
             self.stuck = 0 if self.stuck <= 4 else self.stuck - 2
             self.path, self._moving = [], False
             return int(Action.TURN_LEFT)
         goal_moved = fire is not None and (self.goal is None or math.dist(fire, self.goal) > 0.3)
+        if fire is None and self.goal_is_fire:
+            goal_moved = True  # the fire faded from the belief: explore again
         self.age += 1
         if not self.path or goal_moved or self.age >= c.replan_every or self._blocked(belief):
             self._plan(belief, fire)
@@ -110,6 +124,10 @@ class AStarPolicy:
             and self._moving
         ):
             self.stuck = min(self.stuck + 2, 6)
+            # remember where it pushed (a corner, a low edge the LiDAR misses) as an obstacle
+            ahead = self.cfg.inflate + 0.1
+            self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
+                               self.t + self.cfg.bump_memory))  # fmt: skip
         else:
             self.stuck = max(0, self.stuck - 1)
         self.last_pose = pose
@@ -123,6 +141,11 @@ class AStarPolicy:
         h, w = s.height // k, s.width // k
         occ = b.occupancy[: h * k, : w * k].reshape(h, k, w, k)
         blocked = (occ >= c.occupied_u8).any(axis=(1, 3))
+        self.bumps = [bp for bp in self.bumps if bp[2] > self.t]
+        if self.bumps:
+            spec0 = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
+            rc, inside = spec0.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
+            blocked[rc[inside, 0], rc[inside, 1]] = True
         unknown = ((occ > c.free_u8) & (occ < c.occupied_u8)).all(axis=(1, 3))
         spec = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
         r = int(math.ceil(c.inflate / spec.resolution))
@@ -152,9 +175,16 @@ class AStarPolicy:
             near_unknown = cv2.dilate(unknown.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(
                 bool
             )
-            goal = known_free & near_unknown
-            goal[max(sr - 2, 0) : sr + 3, max(sc - 2, 0) : sc + 3] = False  # not where it stands
-            target = None
+            frontier = known_free & near_unknown
+            frontier[max(sr - 2, 0) : sr + 3, max(sc - 2, 0) : sc + 3] = (
+                False  # not where it stands
+            )
+            goal, target = frontier, None
+            kept = self._committed_goal(b, frontier, spec)
+            if kept is not None:  # the same frontier as before, while it still is one
+                goal = np.zeros_like(frontier)
+                goal[kept] = True
+                target = kept
         cells = astar(blocked, unknown, (int(sr), int(sc)), goal, target, self.cfg.unknown_cost)
         self.goal = (
             fire
@@ -163,6 +193,23 @@ class AStarPolicy:
         )
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
+
+    def _committed_goal(self, b: Belief, frontier: np.ndarray, spec: GridSpec):
+        """The cell of the current exploration goal, if it should be kept (else None)."""
+        if not self.cfg.commit or self.goal is None or self.goal_is_fire:
+            return None
+        if math.hypot(self.goal[0] - b.pose.x, self.goal[1] - b.pose.y) < self.cfg.goal_reached:
+            return None
+        (gr, gc), inside = spec.world_to_cell(np.array(self.goal))
+        if not inside:
+            return None
+        r0, c0 = max(gr - 2, 0), max(gc - 2, 0)
+        near = frontier[r0 : gr + 3, c0 : gc + 3]
+        if not near.any():  # its unknown neighbours got mapped: pick the next frontier
+            return None
+        rr, cc = np.nonzero(near)
+        k = int(np.argmin((rr + r0 - gr) ** 2 + (cc + c0 - gc) ** 2))
+        return int(rr[k] + r0), int(cc[k] + c0)
 
     def _blocked(self, b: Belief) -> bool:
         if not self.path:
@@ -184,13 +231,27 @@ class AStarPolicy:
                 target = p
                 break
         bearing = wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw)
-        if abs(bearing) > c.aim_tol:
+        if self.escape and not self._front_blocked(belief):
+            self.escape, self.escape_steps = (
+                0,
+                0,
+            )  # front clear: one step forward before aiming again
+            self._moving = True
+            return int(Action.FORWARD)
+        if abs(bearing) > c.aim_tol and not self.escape:
             self._moving = False
             return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
         if self._front_blocked(belief):  # safety: never drive into what the LiDAR shows ahead
+            # turn one way until the front is clear (alternating sides livelocks at a wall's end)
             self._moving = False
             self.path = []
-            return int(Action.TURN_LEFT if bearing >= 0 else Action.TURN_RIGHT)
+            if not self.escape:
+                self.escape = 1 if bearing >= 0 else -1
+            self.escape_steps += 1
+            if self.escape_steps > 12:  # half a turn without a way out: try the other side
+                self.escape, self.escape_steps = -self.escape, 0
+            return int(Action.TURN_LEFT if self.escape > 0 else Action.TURN_RIGHT)
+        self.escape, self.escape_steps = 0, 0
         self._moving = True
         return int(Action.FORWARD)
 
@@ -202,7 +263,14 @@ class AStarPolicy:
         c, s = math.cos(p.yaw), math.sin(p.yaw)
         pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
         rc, inside = b.spec.world_to_cell(pts)
-        return bool((b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any())
+        if (b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any():
+            return True
+        for bx, by, _ in self.bumps:  # felt obstacles count too
+            dx, dy = bx - p.x, by - p.y
+            fwd, lat = c * dx + s * dy, -s * dx + c * dy
+            if 0.0 < fwd < 0.26 + ahead and abs(lat) < half_width:
+                return True
+        return False
 
 
 def astar(blocked: np.ndarray, unknown: np.ndarray, start, goal_mask: np.ndarray, target=None,

@@ -59,28 +59,25 @@ class OccupancyGrid:
         n = np.maximum(np.ceil(clear / self._step - 0.5), 0).astype(np.int64)
         beam = np.repeat(np.arange(len(r)), n)
         t = (np.arange(len(beam)) - np.repeat(np.cumsum(n) - n, n) + 0.5) * self._step
-        free = self._flat_cells(pose.x + t * ux[beam], pose.y + t * uy[beam])
-        ends = self._flat_cells(pose.x + r[hit] * ux[hit], pose.y + r[hit] * uy[hit])
+        free, _ = self.spec.flat_cells(pose.x + t * ux[beam], pose.y + t * uy[beam])
+        # consecutive samples of a beam mostly share a cell: keep one of each run (a repeated
+        # index is written once with the same value anyway, so this changes no result)
+        if len(free) > 1:
+            free = free[np.concatenate(([True], free[1:] != free[:-1]))]
+        ends, _ = self.spec.flat_cells(pose.x + r[hit] * ux[hit], pose.y + r[hit] * uy[hit])
 
         lo = self.log_odds.reshape(-1)
-        before = lo[ends]
         # a repeated index is written once with the same value: each cell is updated once per scan
-        lo[free] = np.clip(lo[free] + np.float32(c.l_free), c.l_min, c.l_max)
-        lo[ends] = np.clip(before + np.float32(c.l_occ), c.l_min, c.l_max)
+        lo_ends = np.clip(lo[ends] + np.float32(c.l_occ), c.l_min, c.l_max)
+        lo_free = np.clip(lo[free] + np.float32(c.l_free), c.l_min, c.l_max)
+        lo[free] = lo_free
+        lo[ends] = lo_ends  # a hit outweighs a pass
         seen = self.seen.reshape(-1)
         seen[free] = True
         seen[ends] = True
         u8 = self._u8.reshape(-1)  # kept cell by cell: reading it every step costs nothing
-        u8[free] = self._to_u8(lo[free])
-        u8[ends] = self._to_u8(lo[ends])
-
-    def _flat_cells(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        """Flat indices of the cells of map-frame points, those outside the grid dropped."""
-        xy = np.empty((len(x), 2))
-        xy[:, 0], xy[:, 1] = x, y
-        rc, inside = self.spec.world_to_cell(xy)
-        rc = rc[inside]
-        return rc[:, 0] * self.spec.width + rc[:, 1]
+        u8[free] = self._to_u8(lo_free)
+        u8[ends] = self._to_u8(lo_ends)
 
     # ------------------------------------------------------------------ reading the belief
     def probability(self) -> np.ndarray:

@@ -65,14 +65,14 @@ def densify(scan: LidarScan, step: float, max_gap: float) -> np.ndarray:
     p = scan.points()
     if step <= 0 or len(p) < 2:
         return p
-    nxt = np.roll(p, -1, axis=0)  # the next finite return counter-clockwise
-    gap = np.hypot(*(nxt - p).T)
+    d = np.concatenate([p[1:], p[:1]]) - p  # to the next finite return counter-clockwise
+    gap = np.hypot(d[:, 0], d[:, 1])
     joined = gap < max_gap
     joined[-1] &= _full_circle(a)  # the last return joins the first only on a 360-degree scanner
     n = np.where(joined, np.ceil(gap / step).astype(np.int64), 1)
     i = np.repeat(np.arange(len(p)), n)
-    f = (np.arange(len(i)) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n, n)
-    return p[i] + f[:, None] * (nxt[i] - p[i])
+    f = (np.arange(len(i)) - (np.cumsum(n) - n)[i]) / n[i]
+    return p[i] + f[:, None] * d[i]
 
 
 def point_to_line_information(scan: LidarScan, max_gap: float, point_std: float) -> np.ndarray:
@@ -86,12 +86,14 @@ def point_to_line_information(scan: LidarScan, max_gap: float, point_std: float)
     r = np.where(np.isfinite(scan.ranges_m), scan.ranges_m, np.nan).astype(np.float64)
     a = scan.angles_rad.astype(np.float64)
     p = np.stack([r * np.cos(a), r * np.sin(a)], axis=1)  # NaN rows: no return
-    nxt, prv = np.roll(p, -1, axis=0), np.roll(p, 1, axis=0)
+    nxt, prv = np.concatenate([p[1:], p[:1]]), np.concatenate([p[-1:], p[:-1]])
+    d = nxt - p
     with np.errstate(invalid="ignore"):
-        good = (np.hypot(*(nxt - p).T) < max_gap) & (np.hypot(*(prv - p).T) < max_gap)
+        gap = np.hypot(d[:, 0], d[:, 1]) < max_gap  # to the next return; the previous one's below
+    good = gap & np.concatenate([gap[-1:], gap[:-1]])
     if not _full_circle(a):
         good[[0, -1]] = False
-    t = (nxt - prv)[good]
+    t = nxt[good] - prv[good]
     t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
     q = p[good]
     jac = np.stack([-t[:, 1], t[:, 0], q[:, 0] * t[:, 0] + q[:, 1] * t[:, 1]], axis=1)

@@ -50,6 +50,8 @@ class _Detector:
     """A detector is built from its config and has one verb, ``detect(rgb, temp) -> (H, W) prob``."""
 
     mode = ""
+    sees = True
+    """whether it looks at the cameras at all (the env reads them only for a detector that does)"""
 
     def __init__(self, cfg: PerceptionConfig):
         self.cfg = cfg
@@ -86,9 +88,14 @@ class RgbOnlyDetector(_Detector):
 
 
 class NoDetector(_Detector):
-    """The ablation without camera fire detection: the heat channel stays empty."""
+    """The ablation without camera fire detection: the heat channel stays empty.
+
+    The robot has no cameras (``sees`` is False): the env skips the camera reads and heat-grid
+    updates, which with this detector's zero probabilities would keep every cell at ``l_min``.
+    """
 
     mode = "none"
+    sees = False
 
     def detect(self, rgb: np.ndarray, temp: np.ndarray) -> np.ndarray:
         return np.zeros(rgb.shape[:2], dtype=np.float32)

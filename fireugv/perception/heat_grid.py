@@ -25,6 +25,11 @@ class HeatGrid:
         self.cfg, self.spec = cfg, spec
         self.log_odds = np.full(spec.shape, cfg.l_min, dtype=np.float32)
         self._u8 = np.zeros(spec.shape, dtype=np.uint8)
+        # per-frame scratch of each cell's largest vote, left all 0 after each update
+        self._best = np.zeros(spec.height * spec.width, dtype=np.float32)
+        self._samples = np.arange(0.0, cfg.max_range, spec.resolution)  # [m] along see-through rays
+        self._kernel = np.ones((3, 3), np.uint8)
+        self._rays: tuple = ((), None, None)  # (shape + K, x/z, y/z) of every pixel, made once
 
     def reset(self) -> None:
         """Forget everything: every cell at ``l_min`` (no fire believed anywhere)."""
@@ -33,11 +38,18 @@ class HeatGrid:
 
     def project(self, depth_m: np.ndarray, K: np.ndarray, T_robot_cam: np.ndarray, pose: Pose2):
         """Map-frame 3D points of every pixel: (H, W, 3) [m] (x, y, z) and the camera's (x, y)."""
-        h, w = depth_m.shape
-        u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
-        cam = np.stack(
-            [(u - K[0, 2]) / K[0, 0] * depth_m, (v - K[1, 2]) / K[1, 1] * depth_m, depth_m], axis=-1
-        )
+        x, y, z, eye = self._points(depth_m, K, T_robot_cam, pose)
+        return np.stack([x, y, z], axis=-1), eye
+
+    def _points(self, depth_m, K, T_robot_cam, pose):
+        """``project`` as separate (H, W) [m] x, y and z arrays (no stacking), and the eye's (x, y)."""
+        key = (depth_m.shape, K.tobytes())
+        if self._rays[0] != key:
+            h, w = depth_m.shape
+            u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
+            self._rays = (key, (u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1])
+        _, xn, yn = self._rays
+        cam = np.stack([xn * depth_m, yn * depth_m, depth_m], axis=-1)
         robot = cam @ T_robot_cam[:3, :3].T + T_robot_cam[:3, 3]
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         x = pose.x + c * robot[..., 0] - s * robot[..., 1]
@@ -46,7 +58,7 @@ class HeatGrid:
             pose.x + c * T_robot_cam[0, 3] - s * T_robot_cam[1, 3],
             pose.y + s * T_robot_cam[0, 3] + c * T_robot_cam[1, 3],
         )
-        return np.stack([x, y, robot[..., 2]], axis=-1), np.array(eye)
+        return x, y, robot[..., 2], np.array(eye)
 
     def update(
         self,
@@ -63,39 +75,41 @@ class HeatGrid:
         would have blocked the view, so a fire that went out fades.
         """
         c, res = self.cfg, self.spec.resolution
-        pts, eye = self.project(depth_m, K, T_robot_cam, pose)
+        x, y, z, eye = self._points(depth_m, K, T_robot_cam, pose)
         # a pixel votes fire only if its neighbours agree: silhouette edges (thermal blur,
         # registration) would otherwise project onto the wall behind the fire
-        prob = cv2.erode(prob.astype(np.float32), np.ones((3, 3), np.uint8))
+        prob = cv2.erode(prob.astype(np.float32), self._kernel)
         in_range = depth_m < c.max_range
-        hit_xy, hit_p = pts[in_range][:, :2], prob[in_range]
+        vx, vy, vp = [x[in_range]], [y[in_range]], [prob[in_range]]
         # see-through cells: along each column up to its farthest hit below ``clear_height`` (that
         # ray stayed below it all the way, camera and hit both being lower)
-        dist = np.hypot(pts[..., 0] - eye[0], pts[..., 1] - eye[1])
-        low = np.where(pts[..., 2] < c.clear_height, np.minimum(dist, c.max_range), -1.0)
+        dist = np.hypot(x - eye[0], y - eye[1])
+        low = np.where(z < c.clear_height, np.minimum(dist, c.max_range), -1.0)
         row = np.argmax(low, axis=0)
         cols = np.arange(low.shape[1])
         reach = low[row, cols]
         ok = reach > 2 * res
         if ok.any():
-            direction = (pts[row[ok], cols[ok], :2] - eye) / dist[row[ok], cols[ok], None]
-            t = np.arange(0.0, c.max_range, res)
+            r, k, t = row[ok], cols[ok], self._samples
+            d = dist[r, k]
             keep = t[None, :] < reach[ok, None] - 2 * res
-            ray_xy = eye + direction[:, None, :] * t[None, :, None]
-            hit_xy = np.concatenate([hit_xy, ray_xy[keep]])
-            hit_p = np.concatenate([hit_p, np.zeros(int(keep.sum()), dtype=np.float32)])
-        rc, inside = self.spec.world_to_cell(hit_xy)
-        if not inside.any():
+            vx.append((eye[0] + ((x[r, k] - eye[0]) / d)[:, None] * t[None, :])[keep])
+            vy.append((eye[1] + ((y[r, k] - eye[1]) / d)[:, None] * t[None, :])[keep])
+            vp.append(np.zeros(int(keep.sum()), dtype=np.float32))
+        cells, inside = self.spec.flat_cells(np.concatenate(vx), np.concatenate(vy))
+        if not len(cells):
             return
-        cells = rc[inside, 0] * self.spec.width + rc[inside, 1]
-        seen, which = np.unique(cells, return_inverse=True)
-        best = np.zeros(len(seen), dtype=np.float32)
-        np.maximum.at(best, which, hit_p[inside])
+        # per-cell largest vote, scattered into a scratch grid (cells repeat) and cleared again
+        best = self._best
+        np.maximum.at(best, cells, np.concatenate(vp)[inside])
+        vote = best[cells]
+        best[cells] = 0.0
         flat = self.log_odds.reshape(-1)
-        flat[seen] = np.clip(
-            flat[seen] + best * c.l_hit + (1.0 - best) * c.l_miss, c.l_min, c.l_max
+        # a repeated cell gets the same value each time: each cell is updated once per frame
+        flat[cells] = np.clip(
+            flat[cells] + vote * c.l_hit + (1.0 - vote) * c.l_miss, c.l_min, c.l_max
         )
-        self._u8.reshape(-1)[seen] = self._to_u8(flat[seen])
+        self._u8.reshape(-1)[cells] = self._to_u8(flat[cells])
 
     def probability(self) -> np.ndarray:
         """(H, W) float32 fire probability."""

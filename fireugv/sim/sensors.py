@@ -17,11 +17,12 @@ import numpy as np
 import pybullet as p
 
 from ..config import CameraConfig, LidarConfig, OdometryConfig, ThermalConfig
+from ..errors import ConfigError
 from ..geometry import Pose2
 from ..types import CameraFrame, LidarScan, OdometryReading, ThermalFrame
 
 __all__ = ["CameraFrame", "LidarScan", "OdometryReading", "ThermalFrame", "Lidar2D", "RgbdCamera",
-           "ThermalCamera", "WheelOdometry"]  # fmt: skip
+           "ThermalCamera", "OwnRender", "RgbReprojection", "WheelOdometry"]  # fmt: skip
 
 
 class Lidar2D:
@@ -95,16 +96,19 @@ class _PinholeRender:
             np.float32
         )  # horizontal range per unit depth
 
-    def render(self, world, flags: int):
+    def world_pose(self, world) -> np.ndarray:
+        """(4, 4) ``T_world_camera`` now."""
         pose = world.robot.pose
-        t = self.T_robot_cam
         T_w = np.eye(4)
         T_w[:2, :2] = [
             [math.cos(pose.yaw), -math.sin(pose.yaw)],
             [math.sin(pose.yaw), math.cos(pose.yaw)],
         ]
         T_w[:2, 3] = (pose.x, pose.y)
-        T = T_w @ t
+        return T_w @ self.T_robot_cam
+
+    def render(self, world, flags: int):
+        T = self.world_pose(world)
         eye, fwd, up = T[:3, 3], T[:3, 2], -T[:3, 1]
         view = p.computeViewMatrix(eye.tolist(), (eye + fwd).tolist(), up.tolist())
         _, _, rgba, zbuf, seg = world.client.getCameraImage(
@@ -151,14 +155,16 @@ class RgbdCamera:
             .reshape(c.height, c.width, 4)[..., :3]
             .astype(np.float32)
         )
-        glow = world.glow[np.clip(seg + 1, 0, len(world.glow) - 1)]
-        rgb = np.where(glow[..., :1] >= 0, glow, rgb)  # flames emit light: no shading
+        body = np.clip(seg + 1, 0, len(world.glow) - 1)
+        glowing = (world.glow[:, 0] >= 0)[body]
+        if glowing.any():  # flames emit light: no shading
+            rgb[glowing] = world.glow[body[glowing]]
         k = world.cfg.smoke.extinction_rgb
         if k > 0 and world.smoke.density.any():
-            tau = np.exp(-k * self.cam.smoke_integral(world, eye, world.robot.pose.yaw, depth))[
-                ..., None
-            ]
-            rgb = rgb * tau + np.asarray(c.smoke_color, dtype=np.float32) * (1.0 - tau)
+            smoke = self.cam.smoke_integral(world, eye, world.robot.pose.yaw, depth)
+            if smoke.any():  # where it is 0 the veil below leaves the colour as it is
+                tau = np.exp(-k * smoke)[..., None]
+                rgb = rgb * tau + np.asarray(c.smoke_color, dtype=np.float32) * (1.0 - tau)
         if c.noise_std > 0:
             rgb = rgb + self.rng.normal(0.0, c.noise_std, rgb.shape).astype(np.float32)
         rgb = np.clip(rgb + 0.5, 0, 255).astype(np.uint8)
@@ -168,9 +174,11 @@ class RgbdCamera:
 class ThermalCamera:
     """A long-wave infrared camera a few centimetres beside the RGB one, at lower resolution.
 
-    Its image comes from its own segmentation render: each body's temperature (walls at ambient,
-    heat sources at theirs, fires by intensity), mixed with the smoke's own temperature by the
-    (weak) LWIR transmittance along each ray, blurred by the optics and with sensor noise.
+    Its image comes from a segmentation of the scene as it sees it: each body's temperature (walls
+    at ambient, heat sources at theirs, fires by intensity), mixed with the smoke's own temperature
+    by the (weak) LWIR transmittance along each ray, blurred by the optics and with sensor noise.
+    The segmentation is its own render (``cfg.source = "render"``), or the RGB frame's reprojected
+    into it (``"rgb"``: ``RgbReprojection``, one render per step instead of two; pass the frame).
     """
 
     def __init__(self, cfg: ThermalConfig):
@@ -179,26 +187,103 @@ class ThermalCamera:
         self.cam = _PinholeRender(
             cfg.width, cfg.height, cfg.fov_deg, 0.05, cfg.far, mount, cfg.pitch_deg
         )
+        sources = {"render": OwnRender, "rgb": RgbReprojection}
+        if cfg.source not in sources:
+            raise ConfigError(
+                f"thermal.source: expected one of {', '.join(sources)}, got {cfg.source!r}"
+            )
+        self.view = sources[cfg.source](self.cam)
         self.rng = np.random.default_rng(0)
 
     def reset(self, world) -> None:
         self.rng = world.rng("thermal")
 
-    def read(self, world) -> ThermalFrame:
+    def read(self, world, rgb: CameraFrame | None = None) -> ThermalFrame:
+        """One frame; ``rgb`` is the RGB camera's frame of this instant (needed by ``source="rgb"``)."""
         c = self.cfg
-        _, depth, seg, eye = self.cam.render(world, 0)
+        depth, seg, eye = self.view.see(world, rgb)
         lut = world.temperature
         temp = lut[np.clip(seg + 1, 0, len(lut) - 1)]
         k = world.cfg.smoke.extinction_thermal
         if k > 0 and world.smoke.density.any():
-            tau = np.exp(-k * self.cam.smoke_integral(world, eye, world.robot.pose.yaw, depth))
-            temp = temp * tau + np.float32(world.cfg.smoke.temperature) * (1.0 - tau)
+            smoke = self.cam.smoke_integral(world, eye, world.robot.pose.yaw, depth)
+            if smoke.any():
+                tau = np.exp(-k * smoke)
+                temp = temp * tau + np.float32(world.cfg.smoke.temperature) * (1.0 - tau)
         if c.blur_sigma > 0:
             temp = cv2.GaussianBlur(temp, (0, 0), c.blur_sigma)
         if c.noise_std > 0:
             temp = temp + self.rng.normal(0.0, c.noise_std, temp.shape).astype(np.float32)
         temp = np.clip(temp, -40.0, c.max_temperature).astype(np.float32)
         return ThermalFrame(temp, self.cam.K, self.cam.T_robot_cam)
+
+
+class OwnRender:
+    """The thermal camera's depth and segmentation from its own ``getCameraImage``."""
+
+    def __init__(self, cam: _PinholeRender):
+        self.cam = cam
+
+    def see(self, world, rgb: CameraFrame | None = None):
+        """(h, w) float32 depth [m], (h, w) int32 body ids and the camera's world position."""
+        _, depth, seg, eye = self.cam.render(world, 0)
+        return depth, seg, eye
+
+
+class RgbReprojection:
+    """The thermal camera's depth and segmentation from the RGB frame's, without a render.
+
+    The two cameras share their orientation and sit side by side, the baseline ``b`` along the image
+    x axis, so a point keeps its depth ``z`` in both, and a thermal pixel's ray meets the RGB image
+    on the RGB row of its elevation, ``f b / z`` pixels right of where it would at infinity: a few
+    fixed-point steps on ``z`` find that pixel. Nearest-pixel sampling moves silhouettes by up to
+    half an RGB pixel (0.4 thermal pixel); background hidden from the RGB camera takes the
+    occluder's label. Against its own render (``benchmarks/bench_env.py``: 400 views of fires and
+    heat sources on maps/train; 200 on maps/test agree): 1.6 % of pixels on another body, 0.7 % at
+    another temperature (the edges of hot objects), thermal read 0.8 -> 0.24 ms;
+    ``bench_fusion.py --thermal-source rgb`` scores the fused detector as with the render.
+    """
+
+    STEPS = 3  # fixed-point steps: 5 gives the same pixels; 0 (no parallax) 2.5 % on another body
+
+    def __init__(self, cam: _PinholeRender):
+        self.cam = cam
+        self._key = None
+
+    def _setup(self, rgb: CameraFrame) -> None:
+        T = np.linalg.inv(rgb.extrinsics) @ self.cam.T_robot_cam  # thermal pose in the RGB frame
+        base = T[:3, 3]
+        if not (
+            np.allclose(T[:3, :3], np.eye(3), atol=1e-9) and np.allclose(base[1:], 0.0, atol=1e-9)
+        ):
+            raise ConfigError("thermal.source = rgb: the thermal camera must have the RGB camera's "
+                              "pitch and sit beside it (offset along its x axis only)")  # fmt: skip
+        K1, K2, (h1, w1) = rgb.intrinsics, self.cam.K, rgb.depth_m.shape
+        a = (np.arange(self.cam.width) + 0.5 - K2[0, 2]) / K2[0, 0]
+        b = (np.arange(self.cam.height) + 0.5 - K2[1, 2]) / K2[1, 1]
+        x_far, y = K1[0, 0] * (a + base[0] / self.cam.far) + K1[0, 2], K1[1, 1] * b + K1[1, 2]
+        if x_far[0] < 0 or x_far[-1] > w1 or y[0] < 0 or y[-1] > h1:
+            raise ConfigError("thermal.source = rgb: the thermal view must lie inside the RGB view")
+        self._rows = np.clip(np.floor(y), 0, h1 - 1).astype(np.intp)  # RGB row of each row
+        self._x_inf = (K1[0, 0] * a + K1[0, 2])[None, :]  # [px] RGB column of the ray at infinity
+        self._shift = K1[0, 0] * base[0]  # [px m] disparity times depth
+        self._width = w1
+        self._key = (rgb.intrinsics.tobytes(), rgb.extrinsics.tobytes(), rgb.depth_m.shape)
+
+    def see(self, world, rgb: CameraFrame | None = None):
+        """(h, w) float32 depth [m], (h, w) int32 body ids and the camera's world position."""
+        if rgb is None:
+            raise ValueError("thermal.source = rgb: read(world, rgb) needs the RGB frame")
+        if self._key != (rgb.intrinsics.tobytes(), rgb.extrinsics.tobytes(), rgb.depth_m.shape):
+            self._setup(rgb)
+        depth, seg = rgb.depth_m[self._rows], rgb.segmentation[self._rows]  # (h, W) RGB rows
+        rows = np.arange(len(self._rows))[:, None]
+        col = np.clip(np.floor(self._x_inf), 0, self._width - 1).astype(np.intp)
+        col = np.broadcast_to(col, (len(rows), col.shape[1]))  # at infinity, then refined
+        for _ in range(self.STEPS):
+            x = self._x_inf + self._shift / depth[rows, col]
+            col = np.clip(np.floor(x), 0, self._width - 1).astype(np.intp)
+        return depth[rows, col], seg[rows, col], self.cam.world_pose(world)[:3, 3]
 
 
 class WheelOdometry:

@@ -88,11 +88,10 @@ class SmokeField:
         (n, S) float32 [m]: ``integral_0^{(j+1) ds} density`` for sample ``j``.
         """
         dist = (np.arange(int(math.ceil(max_dist / ds))) + 0.5) * ds
-        pts = np.stack(
-            [x + np.cos(angles)[:, None] * dist, y + np.sin(angles)[:, None] * dist], axis=-1
-        )
-        rc, inside = self.grid.world_to_cell(pts)
-        vals = np.where(inside, self.density[rc[..., 0], rc[..., 1]], 0.0)
+        px, py = x + np.cos(angles)[:, None] * dist, y + np.sin(angles)[:, None] * dist
+        cells, inside = self.grid.flat_cells(px, py)
+        vals = np.zeros(inside.shape, dtype=np.float32)
+        vals[inside] = self.density.reshape(-1)[cells]
         return np.cumsum(vals, axis=1, dtype=np.float32) * np.float32(ds)
 
     def at(self, xy: np.ndarray) -> np.ndarray:

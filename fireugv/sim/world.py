@@ -359,6 +359,17 @@ class World:
             occ |= np.hypot(xs[None, :] - px, ys[:, None] - py) <= pr
         return occ
 
+    def static_occupancy(self) -> np.ndarray:
+        """(H, W) bool on the map grid: what never moves. Walls, heat sources and the leaves of doors
+        held open or shut; doors that open and close count as open gaps; no carts, no fires."""
+        held = {"open": 1.0, "closed": 0.0}
+        boxes = []
+        for d in self.doors:
+            if d.mode in held:
+                x, y, yaw = d.leaf_pose(held[d.mode])
+                boxes.append(Box(x, y, d.spec.width, self.cfg.doors.thickness, yaw))
+        return self.spec.occupancy | rasterize_boxes(boxes, self.spec.grid)
+
     def num_bodies(self) -> int:
         return self.client.getNumBodies()
 

@@ -1,0 +1,3 @@
+# Ablation: uniform replay instead of prioritized (everything else as configs/paper.yaml).
+replay:
+  kind: uniform

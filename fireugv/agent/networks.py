@@ -1,0 +1,41 @@
+"""The paper's Q-network over the two 64x64 ego grids, velocities joined before the dense layers.
+
+grid uint8 [B, 2, 64, 64] (occupancy, heat) / 255
+  -> conv 32 8x8 stride 4 -> ReLU -> conv 64 4x4 stride 2 -> ReLU -> flatten (64 x 6 x 6)
+  -> concat velocity [B, 2] -> fc 512 -> ReLU -> fc |A|         (or, dueling: V + A - mean A)
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+
+def conv_out(size: int) -> int:
+    """Side of the feature map after the two convolutions."""
+    return ((size - 8) // 4 + 1 - 4) // 2 + 1
+
+
+class QNetwork(nn.Module):
+    def __init__(
+        self, n_actions: int = 5, grid: int = 64, hidden: int = 512, dueling: bool = False
+    ):
+        super().__init__()
+        self.n_actions, self.grid, self.hidden, self.dueling = n_actions, grid, hidden, dueling
+        self.conv = nn.Sequential(
+            nn.Conv2d(2, 32, 8, stride=4), nn.ReLU(),
+            nn.Conv2d(32, 64, 4, stride=2), nn.ReLU(), nn.Flatten(),
+        )  # fmt: skip
+        features = 64 * conv_out(grid) ** 2 + 2
+        self.fc = nn.Sequential(nn.Linear(features, hidden), nn.ReLU())
+        self.head = nn.Linear(hidden, n_actions)
+        self.value = nn.Linear(hidden, 1) if dueling else None
+
+    def forward(self, grid: torch.Tensor, velocity: torch.Tensor) -> torch.Tensor:
+        """Q-values [B, |A|] (float32) for ``grid`` uint8 [B, 2, G, G] and ``velocity`` [B, 2]."""
+        x = self.conv(grid.float() * (1.0 / 255.0))
+        h = self.fc(torch.cat([x, velocity.to(x.dtype)], dim=1))
+        q = self.head(h)
+        if self.value is not None:
+            q = self.value(h) + q - q.mean(dim=1, keepdim=True)
+        return q.float()

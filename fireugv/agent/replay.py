@@ -1,0 +1,785 @@
+"""Experience replay for the DQN: proportional prioritized replay and its uniform special case.
+
+Prioritized experience replay (Schaul et al., "Prioritized Experience Replay", ICLR 2016) replays
+transition ``i`` with probability
+
+    P(i) = p_i^alpha / sum_k p_k^alpha,        p_i = |delta_i| + eps,
+
+where ``delta_i`` is the transition's latest TD error (the *proportional* variant). A new
+transition has no TD error yet and enters at the maximal priority ``max_k p_k`` of the buffer, so
+it is replayed at least once. A minibatch of ``B`` is drawn stratified: ``[0, sum_k p_k^alpha)``
+is split into ``B`` equal segments, one value is drawn uniformly from each, and the transition
+whose cumulative-priority interval holds it is found in a sum tree in O(log N). Prioritized
+sampling changes the distribution the updates see; importance-sampling weights correct it,
+
+    w_i = (N P(i))^-beta / max_j w_j,
+
+normalised by the largest weight, that of the least likely transition (a min tree), so updates
+only ever scale down. ``beta`` is annealed linearly from ``beta0`` to ``beta1`` (<= 1) over
+``beta_steps`` and then held. Uniform replay is the degenerate case, ``P(i) = 1/N``, ``w_i = 1``
+and a priority update that does nothing, so the learner has one code path.
+
+Storage
+-------
+Observations are stored once. Each sub-env of the vector env owns a column of ring arrays shaped
+``(T, n_envs, ...)`` with ``T = ceil(capacity / n_envs)`` and its own write cursor, so a sub-env
+whose step is not a real transition (``valid`` False: Gymnasium's NEXT_STEP autoreset step) is
+skipped without leaving a hole in its stream. Row ``t`` of a column holds the transition from the
+observation in that row; its next observation is row ``t + 1`` of the same column. The one
+exception is an episode end: after termination the next observation does not matter (discount 0);
+after truncation (a time limit: bootstrap) the final observation is kept in a small side table of
+``_FinalObservations``, freed when the row is overwritten.
+
+A transition becomes sampleable ("ready") once its n-step window is known: ``n_step`` rewards and
+the observation after them written, or an episode end within the window. The newest rows of each
+column wait. Rows are overwritten oldest first, and a window only reads rows written after its
+own, so a sampled transition never reads a row that wrap-around replaced. With ``n_step`` > 1 the
+sampled reward is ``sum_{k < n'} gamma^k r_{t+k}``, stopping at the episode end, ``n' <= n_step``
+the steps taken, and the discount is ``gamma^n' (1 - terminated)``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+GRID_KEYS = ("occupancy", "heat")  # channels of Batch.grid, in order
+
+
+# ---------------------------------------------------------------------------------------------
+# segment trees
+
+
+class _SegmentTree:
+    """Complete binary tree over ``capacity`` leaves (padded to a power of two) under ``_op``.
+
+    ``nodes[1]`` is the root, ``nodes[2k]`` and ``nodes[2k + 1]`` are the children of node ``k``,
+    and ``nodes[size + i]`` is leaf ``i``. Leaves never written hold the op's neutral element.
+    """
+
+    _op: np.ufunc
+    _neutral: float
+
+    def __init__(self, capacity: int):
+        if capacity < 1:
+            raise ValueError(f"{type(self).__name__}: capacity: expected >= 1, got {capacity}")
+        self.capacity = int(capacity)
+        self.size = 1 << (self.capacity - 1).bit_length()
+        self.depth = self.size.bit_length() - 1
+        self._nodes = np.full(2 * self.size, self._neutral, dtype=np.float64)
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """(2 * size,) float64 read-only view of every node (index 0 unused)."""
+        view = self._nodes.view()
+        view.flags.writeable = False
+        return view
+
+    def update(self, idx: np.ndarray, values: np.ndarray) -> None:
+        """Set leaves ``idx`` (int, (k,)) to ``values`` ((k,)); a repeated index keeps its last."""
+        idx, values = self._check(idx, values)
+        node = idx + self.size
+        self._nodes[node] = values
+        for _ in range(self.depth):
+            node = node // 2  # repeated parents are recomputed twice from the same children
+            self._nodes[node] = self._op(self._nodes[2 * node], self._nodes[2 * node + 1])
+
+    def clear(self, idx: np.ndarray) -> None:
+        """Return leaves ``idx`` to the neutral element (as if never written)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        self.update(idx, np.full(idx.shape, self._neutral))
+
+    def values(self, idx: np.ndarray) -> np.ndarray:
+        """Leaf values at ``idx`` (float64, same shape)."""
+        return self._nodes[self.size + np.asarray(idx, dtype=np.int64)]
+
+    def load(self, nodes: np.ndarray) -> None:
+        if nodes.shape != self._nodes.shape:
+            raise ValueError(
+                f"{type(self).__name__}.load: expected {self._nodes.shape} nodes, got {nodes.shape}"
+            )
+        self._nodes[:] = nodes
+
+    def _check(self, idx: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        idx = np.asarray(idx).ravel()
+        values = np.asarray(values, dtype=np.float64).ravel()
+        name = type(self).__name__
+        if idx.size and not np.issubdtype(idx.dtype, np.integer):
+            raise ValueError(f"{name}.update: idx: expected integers, got {idx.dtype}")
+        if idx.shape != values.shape:
+            raise ValueError(f"{name}.update: {idx.size} indices but {values.size} values")
+        if idx.size and (idx.min() < 0 or idx.max() >= self.capacity):
+            raise ValueError(f"{name}.update: idx: expected in [0, {self.capacity}), got {idx}")
+        if np.isnan(values).any():
+            raise ValueError(f"{name}.update: values: expected no NaN, got {values}")
+        last, first_reversed = np.unique(idx[::-1].astype(np.int64), return_index=True)
+        return last, values[::-1][first_reversed]
+
+
+class SumTree(_SegmentTree):
+    """Sums of non-negative leaf values; finds the leaf holding a cumulative sum in O(log N)."""
+
+    _op = np.add
+    _neutral = 0.0
+
+    def update(self, idx: np.ndarray, values: np.ndarray) -> None:
+        values = np.asarray(values, dtype=np.float64)
+        if not np.all(np.isfinite(values) & (values >= 0)):
+            raise ValueError(f"SumTree.update: values: expected finite and >= 0, got {values}")
+        super().update(idx, values)
+
+    def total(self) -> float:
+        """Sum of all leaves."""
+        return float(self._nodes[1])
+
+    def find_prefixsum(self, prefix: np.ndarray) -> np.ndarray:
+        """Leaves ``i`` with ``sum_{j<i} v_j <= prefix < sum_{j<=i} v_j`` (int64, shape of prefix).
+
+        The descent goes right only into a subtree of positive sum, so round-off (a prefix at or
+        above the total, or on the boundary before a zero leaf) still ends on a positive leaf: at
+        or above the total, the last positive one.
+        """
+        if not self._nodes[1] > 0:
+            raise ValueError("SumTree.find_prefixsum: the tree is empty (total 0)")
+        prefix = np.maximum(np.asarray(prefix, dtype=np.float64), 0.0)
+        node = np.ones(prefix.shape, dtype=np.int64)
+        for _ in range(self.depth):
+            left = 2 * node
+            left_sum = self._nodes[left]
+            right = (prefix >= left_sum) & (self._nodes[left + 1] > 0)
+            prefix = np.where(right, prefix - left_sum, prefix)
+            node = left + right
+        return node - self.size
+
+
+class MinTree(_SegmentTree):
+    """Minimum over the written leaves (+inf where none)."""
+
+    _op = np.minimum
+    _neutral = np.inf
+
+    def min(self) -> float:
+        return float(self._nodes[1])
+
+
+class MaxTree(_SegmentTree):
+    """Maximum over the written leaves (-inf where none)."""
+
+    _op = np.maximum
+    _neutral = -np.inf
+
+    def max(self) -> float:
+        return float(self._nodes[1])
+
+
+# ---------------------------------------------------------------------------------------------
+# storage
+
+
+@dataclass(frozen=True, eq=False)
+class Batch:
+    """A minibatch of (n-step) transitions; ``B`` the batch size, ``S`` the grid size (64).
+
+    grid : (B, 2, S, S) uint8        observation grids, channels (occupancy, heat)
+    velocity : (B, 2) float32        observed (v [m/s], w [rad/s])
+    action : (B,) int64              action taken
+    reward : (B,) float32            n-step return ``sum_{k<n'} gamma^k r_{t+k}``
+    next_grid : (B, 2, S, S) uint8   observation ``n'`` steps later (zeros after termination)
+    next_velocity : (B, 2) float32   ... its velocity
+    discount : (B,) float32          ``gamma^n' (1 - terminated)``: the bootstrap factor
+    weights : (B,) float32           importance-sampling weights (all 1 for uniform replay)
+    indices : (B,) int64             buffer slots, for ``update_priorities``
+    """
+
+    grid: np.ndarray
+    velocity: np.ndarray
+    action: np.ndarray
+    reward: np.ndarray
+    next_grid: np.ndarray
+    next_velocity: np.ndarray
+    discount: np.ndarray
+    weights: np.ndarray
+    indices: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class _Rows:
+    """The checked rows of one ``add`` call, for the valid sub-envs ``envs`` only."""
+
+    envs: np.ndarray  # (k,) int64
+    grid: np.ndarray  # (k, 2, S, S) uint8
+    velocity: np.ndarray  # (k, 2) float32
+    action: np.ndarray  # (k,) int64
+    reward: np.ndarray  # (k,) float32
+    next_grid: np.ndarray  # (k, 2, S, S) uint8
+    next_velocity: np.ndarray  # (k, 2) float32
+    terminated: np.ndarray  # (k,) bool
+    truncated: np.ndarray  # (k,) bool (False where terminated: termination takes precedence)
+
+
+class _FinalObservations:
+    """Side table of the final observations of truncated episodes; grows when full."""
+
+    def __init__(self, grid_size: int, size: int = 64):
+        self.grid = np.zeros((size, 2, grid_size, grid_size), dtype=np.uint8)
+        self.velocity = np.zeros((size, 2), dtype=np.float32)
+        self.used = np.zeros(size, dtype=bool)
+
+    def put(self, grid: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+        """Store k observations; returns their ids ((k,) int32)."""
+        free = np.flatnonzero(~self.used)
+        if free.size < len(grid):
+            self._grow(len(self.used) - free.size + len(grid))
+            free = np.flatnonzero(~self.used)
+        ids = free[: len(grid)]
+        self.grid[ids], self.velocity[ids], self.used[ids] = grid, velocity, True
+        return ids.astype(np.int32)
+
+    def free(self, ids: np.ndarray) -> None:
+        self.used[ids] = False
+
+    def _grow(self, needed: int) -> None:
+        size = max(2 * len(self.used), needed)
+        pad = size - len(self.used)
+        self.grid = np.concatenate([self.grid, np.zeros((pad, *self.grid.shape[1:]), np.uint8)])
+        self.velocity = np.concatenate([self.velocity, np.zeros((pad, 2), np.float32)])
+        self.used = np.concatenate([self.used, np.zeros(pad, bool)])
+
+
+class _Storage:
+    """Ring storage of single observations per sub-env; subclasses choose how to sample.
+
+    Parameters
+    ----------
+    capacity : transitions held (rounded up to a multiple of ``n_envs``)
+    n_envs : sub-envs of the vector env feeding ``add``
+    n_step : steps of the return (1: one-step TD)
+    gamma : discount per step
+    seed : seed of the buffer's own generator (sampling only)
+    grid_size : side S of the (S, S) occupancy and heat grids
+    """
+
+    def __init__(
+        self,
+        capacity: int,
+        n_envs: int = 1,
+        *,
+        n_step: int = 1,
+        gamma: float = 0.99,
+        seed: int = 0,
+        grid_size: int = 64,
+    ):
+        name = type(self).__name__
+        if n_envs < 1:
+            raise ValueError(f"{name}: n_envs: expected >= 1, got {n_envs}")
+        if n_step < 1:
+            raise ValueError(f"{name}: n_step: expected >= 1, got {n_step}")
+        if not 0.0 <= gamma <= 1.0:
+            raise ValueError(f"{name}: gamma: expected in [0, 1], got {gamma}")
+        self.n_envs, self.n_step, self.gamma, self.grid_size = (
+            int(n_envs),
+            int(n_step),
+            gamma,
+            grid_size,
+        )
+        self.rows = -(-int(capacity) // self.n_envs)
+        if self.rows <= self.n_step:
+            raise ValueError(
+                f"{name}: capacity: expected > n_envs * n_step = {self.n_envs * self.n_step}, "
+                f"got {capacity}"
+            )
+        self.capacity = self.rows * self.n_envs
+        self._rng = np.random.default_rng(seed)
+        self._allocate()
+
+    def _allocate(self) -> None:
+        shape, s = (self.rows, self.n_envs), self.grid_size
+        self._grid = np.zeros((*shape, 2, s, s), dtype=np.uint8)
+        self._velocity = np.zeros((*shape, 2), dtype=np.float32)
+        self._action = np.zeros(shape, dtype=np.int64)
+        self._reward = np.zeros(shape, dtype=np.float32)
+        self._terminated = np.zeros(shape, dtype=bool)
+        self._truncated = np.zeros(shape, dtype=bool)
+        self._final_id = np.full(shape, -1, dtype=np.int32)  # row -> _FinalObservations id
+        self._ready = np.zeros(shape, dtype=bool)
+        self._finals = _FinalObservations(s)
+        self._cursor = np.zeros(self.n_envs, dtype=np.int64)  # next row to write, per sub-env
+        self._written = np.zeros(self.n_envs, dtype=np.int64)  # rows ever written, per sub-env
+        self._pending = np.zeros(self.n_envs, dtype=np.int64)  # newest rows not yet ready
+        # next observation of each sub-env's last transition, to check the stream has no gap
+        self._last_grid = np.zeros((self.n_envs, 2, s, s), dtype=np.uint8)
+        self._last_velocity = np.zeros((self.n_envs, 2), dtype=np.float32)
+        self._continues = np.zeros(self.n_envs, dtype=bool)
+
+    def __len__(self) -> int:
+        """Number of sampleable transitions."""
+        return int(self._ready.sum())
+
+    def nbytes(self) -> int:
+        """Bytes held by the buffer's arrays."""
+        arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
+        arrays += [self._finals.grid, self._finals.velocity, self._finals.used]
+        arrays += [t._nodes for t in vars(self).values() if isinstance(t, _SegmentTree)]
+        return int(sum(a.nbytes for a in arrays))
+
+    # -- adding --------------------------------------------------------------------------------
+
+    def add(
+        self,
+        obs: dict[str, np.ndarray],
+        action: np.ndarray,
+        reward: np.ndarray,
+        next_obs: dict[str, np.ndarray],
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        valid: np.ndarray | None = None,
+    ) -> None:
+        """Store one vector-env step: the rows of the sub-envs where ``valid`` is True.
+
+        Parameters
+        ----------
+        obs, next_obs : ``occupancy``, ``heat`` (n_envs, S, S) uint8; ``velocity`` (n_envs, 2)
+            float32. ``obs[e]`` must be ``next_obs[e]`` of the sub-env's previous transition
+            unless that one ended the episode. ``next_obs`` is kept only on truncation.
+        action : (n_envs,) int; reward : (n_envs,) finite float
+        terminated, truncated : (n_envs,) bool, Gymnasium's episode ends (both: terminated)
+        valid : (n_envs,) bool, which rows are real transitions (default: all)
+        """
+        rows = self._check_add(obs, action, reward, next_obs, terminated, truncated, valid)
+        if not rows.envs.size:
+            return
+        self._check_continuity(rows)
+        envs, t = rows.envs, self._cursor[rows.envs]
+        self._evict(t, envs)
+        self._grid[t, envs], self._velocity[t, envs] = rows.grid, rows.velocity
+        self._action[t, envs], self._reward[t, envs] = rows.action, rows.reward
+        self._terminated[t, envs], self._truncated[t, envs] = rows.terminated, rows.truncated
+        cut = rows.truncated
+        if cut.any():
+            final = self._finals.put(rows.next_grid[cut], rows.next_velocity[cut])
+            self._final_id[t[cut], envs[cut]] = final
+        ended = rows.terminated | rows.truncated
+        self._last_grid[envs[~ended]] = rows.next_grid[~ended]
+        self._last_velocity[envs[~ended]] = rows.next_velocity[~ended]
+        self._continues[envs] = ~ended
+        self._complete(t, envs, ended)
+        self._cursor[envs] = (t + 1) % self.rows
+        self._written[envs] += 1
+
+    def cut(self) -> None:
+        """End every sub-env's stream at its newest transition, as a time limit would (truncated:
+        bootstrapped from the next observation it was given). A resumed run starts new episodes, so
+        the streams it continues are not the ones the buffer holds."""
+        envs = np.flatnonzero(self._continues)
+        if not envs.size:
+            return
+        t = (self._cursor[envs] - 1) % self.rows
+        self._truncated[t, envs] = True
+        self._final_id[t, envs] = self._finals.put(self._last_grid[envs], self._last_velocity[envs])
+        pending = self._pending[envs]
+        done_t = [t[k < pending] - k for k in range(self.n_step)]
+        done_e = [envs[k < pending] for k in range(self.n_step)]
+        done_rows, done_envs = np.concatenate(done_t) % self.rows, np.concatenate(done_e)
+        self._ready[done_rows, done_envs] = True
+        self._on_ready(done_rows * self.n_envs + done_envs)
+        self._pending[envs] = 0
+        self._continues[envs] = False
+
+    def _evict(self, t: np.ndarray, envs: np.ndarray) -> None:
+        """Forget the oldest rows ``(t, envs)`` before they are overwritten."""
+        was_ready = self._ready[t, envs]
+        self._ready[t, envs] = False
+        final = self._final_id[t, envs]
+        self._finals.free(final[final >= 0])
+        self._final_id[t, envs] = -1
+        self._on_evict((t * self.n_envs + envs)[was_ready])
+
+    def _complete(self, t: np.ndarray, envs: np.ndarray, ended: np.ndarray) -> None:
+        """Mark ready the rows whose n-step window the new rows ``(t, envs)`` complete."""
+        n = self.n_step
+        pending = self._pending[envs] + 1  # waiting rows t - pending + 1 .. t
+        # the row n back now has its n rewards, and its n-th next observation in row t
+        full = pending > n
+        done_t, done_e = [t[full] - n], [envs[full]]
+        # an episode end completes every waiting row: its window stops at the end
+        for k in range(n):
+            sel = ended & (k < pending)
+            done_t.append(t[sel] - k)
+            done_e.append(envs[sel])
+        self._pending[envs] = np.where(ended, 0, np.minimum(pending, n))
+        done_rows, done_envs = np.concatenate(done_t) % self.rows, np.concatenate(done_e)
+        self._ready[done_rows, done_envs] = True
+        self._on_ready(done_rows * self.n_envs + done_envs)
+
+    def _check_add(self, obs, action, reward, next_obs, terminated, truncated, valid) -> _Rows:
+        n, s = self.n_envs, self.grid_size
+        grid = np.stack([_array(obs, k, (n, s, s), np.uint8, "obs") for k in GRID_KEYS], axis=1)
+        velocity = _array(obs, "velocity", (n, 2), np.float32, "obs")
+        next_grid = np.stack(
+            [_array(next_obs, k, (n, s, s), np.uint8, "next_obs") for k in GRID_KEYS], axis=1
+        )
+        next_velocity = _array(next_obs, "velocity", (n, 2), np.float32, "next_obs")
+        action = _vector(action, "action", n, np.integer)
+        reward = _vector(reward, "reward", n, np.number).astype(np.float32)
+        terminated = _vector(terminated, "terminated", n, np.bool_)
+        truncated = _vector(truncated, "truncated", n, np.bool_)
+        valid = np.ones(n, bool) if valid is None else _vector(valid, "valid", n, np.bool_)
+        if (action[valid] < 0).any():
+            raise ValueError(f"add: action: expected >= 0, got {action}")
+        for name, value in (("reward", reward), ("obs['velocity']", velocity)):
+            if not np.isfinite(value[valid]).all():
+                raise ValueError(f"add: {name}: expected finite values, got {value}")
+        envs = np.flatnonzero(valid)
+        return _Rows(
+            envs=envs,
+            grid=grid[envs],
+            velocity=velocity[envs],
+            action=action[envs].astype(np.int64),
+            reward=reward[envs],
+            next_grid=next_grid[envs],
+            next_velocity=next_velocity[envs],
+            terminated=terminated[envs],
+            truncated=truncated[envs] & ~terminated[envs],  # termination takes precedence
+        )
+
+    def _check_continuity(self, rows: _Rows) -> None:
+        """Row t + 1 stands for row t's next observation: a gap in a stream would be silent."""
+        cont = self._continues[rows.envs]
+        same_grid = (rows.grid == self._last_grid[rows.envs]).all(axis=(1, 2, 3))
+        same_velocity = (rows.velocity == self._last_velocity[rows.envs]).all(axis=1)
+        gap = cont & ~(same_grid & same_velocity)
+        if gap.any():
+            e = int(rows.envs[np.argmax(gap)])
+            raise ValueError(
+                f"add: obs[{e}]: expected next_obs[{e}] of sub-env {e}'s previous transition, "
+                "which did not end the episode, got a different observation (was valid False "
+                "mid-episode, or the sub-envs reordered?)"
+            )
+
+    # -- sampling ------------------------------------------------------------------------------
+
+    def sample(self, batch_size: int, step: int = 0) -> Batch:
+        """Draw ``batch_size`` transitions (with replacement); ``step`` the global env step."""
+        if batch_size < 1:
+            raise ValueError(f"sample: batch_size: expected >= 1, got {batch_size}")
+        if not self._ready.any():
+            raise ValueError(
+                "sample: the buffer holds no sampleable transition yet (each sub-env's newest "
+                f"{self.n_step} row(s) wait for their next observation unless the episode ended)"
+            )
+        indices, weights = self._draw(batch_size, step)
+        return self._gather(indices, weights)
+
+    def _gather(self, indices: np.ndarray, weights: np.ndarray) -> Batch:
+        t, e = np.divmod(indices, self.n_envs)
+        window = (t[:, None] + np.arange(self.n_step)) % self.rows  # (B, n) rows t .. t+n-1
+        col = e[:, None]
+        ended = self._terminated[window, col] | self._truncated[window, col]
+        inside = (np.cumsum(ended, axis=1) - ended) == 0  # up to and including the first end
+        n_eff = inside.sum(axis=1)
+        discounts = self.gamma ** np.arange(self.n_step)
+        reward = np.where(inside, self._reward[window, col] * discounts, 0.0).sum(axis=1)
+        last = (t + n_eff - 1) % self.rows
+        terminated, truncated = self._terminated[last, e], self._truncated[last, e]
+        bootstrap = ~(terminated | truncated)  # the window ran n steps inside the episode
+        nxt = (t + n_eff)[bootstrap] % self.rows
+        next_grid = np.zeros((len(t), 2, self.grid_size, self.grid_size), dtype=np.uint8)
+        next_velocity = np.zeros((len(t), 2), dtype=np.float32)
+        next_grid[bootstrap] = self._grid[nxt, e[bootstrap]]
+        next_velocity[bootstrap] = self._velocity[nxt, e[bootstrap]]
+        final = self._final_id[last[truncated], e[truncated]]
+        next_grid[truncated] = self._finals.grid[final]
+        next_velocity[truncated] = self._finals.velocity[final]
+        return Batch(
+            grid=self._grid[t, e],
+            velocity=self._velocity[t, e],
+            action=self._action[t, e],
+            reward=reward.astype(np.float32),
+            next_grid=next_grid,
+            next_velocity=next_velocity,
+            discount=(self.gamma**n_eff * ~terminated).astype(np.float32),
+            weights=weights.astype(np.float32),
+            indices=indices.astype(np.int64),
+        )
+
+    # -- sampler hooks -------------------------------------------------------------------------
+
+    def _draw(self, batch_size: int, step: int) -> tuple[np.ndarray, np.ndarray]:
+        """(indices (B,) int64 of ready slots, weights (B,))."""
+        raise NotImplementedError
+
+    def _on_ready(self, idx: np.ndarray) -> None:
+        """Slots ``idx`` (flat ``t * n_envs + e``) became sampleable."""
+
+    def _on_evict(self, idx: np.ndarray) -> None:
+        """Ready slots ``idx`` are about to be overwritten."""
+
+    def _config(self) -> dict:
+        return {
+            "kind": type(self).__name__,
+            "capacity": self.capacity,
+            "n_envs": self.n_envs,
+            "n_step": self.n_step,
+            "gamma": self.gamma,
+            "grid_size": self.grid_size,
+        }
+
+    def _sampler_state(self) -> dict[str, np.ndarray]:
+        return {}
+
+    def _load_sampler_state(self, state: dict[str, np.ndarray]) -> None:
+        pass
+
+    # -- checkpoints ---------------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """Everything needed to resume, as numpy arrays (``np.savez``-able without pickle).
+
+        The large arrays are views of the buffer's storage: save or copy them before the next
+        ``add``.
+        """
+        filled = int(min(self._written.max(), self.rows))
+        state = {
+            "config": np.array(json.dumps(self._config())),
+            "rng": np.array(json.dumps(self._rng.bit_generator.state)),
+            "finals_grid": self._finals.grid,
+            "finals_velocity": self._finals.velocity,
+            "finals_used": self._finals.used,
+        }
+        for name in _ROW_ARRAYS:
+            state[name] = getattr(self, "_" + name)[:filled]
+        for name in _ENV_ARRAYS:
+            state[name] = getattr(self, "_" + name)
+        return {**state, **self._sampler_state()}
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        """Restore ``state_dict()`` of a buffer built with the same parameters."""
+        ours, theirs = self._config(), json.loads(str(state["config"]))
+        for key, value in ours.items():
+            if theirs.get(key) != value:
+                raise ValueError(
+                    f"load_state_dict: {key}: expected {value!r} (this buffer), "
+                    f"got {theirs.get(key)!r} (the state)"
+                )
+        self._allocate()
+        filled = len(state["grid"])
+        for name in _ROW_ARRAYS:
+            getattr(self, "_" + name)[:filled] = state[name]
+        for name in _ENV_ARRAYS:
+            getattr(self, "_" + name)[:] = state[name]
+        self._finals.grid = np.array(state["finals_grid"])
+        self._finals.velocity = np.array(state["finals_velocity"])
+        self._finals.used = np.array(state["finals_used"])
+        self._rng.bit_generator.state = json.loads(str(state["rng"]))
+        self._load_sampler_state(state)
+
+    def save(self, path: str | Path) -> None:
+        """Write ``state_dict()`` to one ``.npz`` atomically (a temporary file, then rename)."""
+        path = Path(path)
+        tmp = path.with_name(path.name + ".tmp")
+        with open(tmp, "wb") as f:
+            np.savez(f, **self.state_dict())
+        os.replace(tmp, path)
+
+    def load(self, path: str | Path) -> None:
+        """Restore a buffer written by ``save``."""
+        with np.load(path, allow_pickle=False) as data:
+            self.load_state_dict({k: data[k] for k in data.files})
+
+
+# the arrays a checkpoint holds: per row (the filled rows only) and per sub-env
+_ROW_ARRAYS = "grid velocity action reward terminated truncated final_id ready".split()
+_ENV_ARRAYS = "cursor written pending last_grid last_velocity continues".split()
+
+
+def _array(obs: dict, key: str, shape: tuple, dtype: type, name: str) -> np.ndarray:
+    if key not in obs:
+        raise ValueError(f"add: {name}: expected key {key!r}, got keys {sorted(obs)}")
+    value = np.asarray(obs[key])
+    if value.shape != shape or value.dtype != dtype:
+        raise ValueError(
+            f"add: {name}[{key!r}]: expected shape {shape} {np.dtype(dtype)}, "
+            f"got {value.shape} {value.dtype}"
+        )
+    return value
+
+
+def _vector(value, name: str, n: int, kind: type) -> np.ndarray:
+    value = np.asarray(value)
+    if value.shape != (n,) or not np.issubdtype(value.dtype, kind):
+        raise ValueError(
+            f"add: {name}: expected shape ({n},) {kind.__name__}, got {value.shape} {value.dtype}"
+        )
+    return value
+
+
+# ---------------------------------------------------------------------------------------------
+# samplers
+
+
+class PrioritizedReplay(_Storage):
+    """Proportional prioritized replay (Schaul et al. 2016), stratified, with annealed beta.
+
+    Parameters
+    ----------
+    capacity, n_envs, n_step, gamma, seed, grid_size : as ``_Storage``
+    alpha : priority exponent (0: uniform); the paper's 0.6 for the proportional variant
+    beta0, beta1 : importance-sampling exponent at step 0 and from ``beta_steps`` on (<= 1)
+    beta_steps : [env steps] length of the linear anneal; set it to the run's total steps
+    eps : added to |TD error| so no transition has zero priority
+    """
+
+    def __init__(
+        self,
+        capacity: int,
+        n_envs: int = 1,
+        *,
+        alpha: float = 0.6,
+        beta0: float = 0.4,
+        beta1: float = 1.0,
+        beta_steps: int = 100_000,
+        eps: float = 1e-6,
+        n_step: int = 1,
+        gamma: float = 0.99,
+        seed: int = 0,
+        grid_size: int = 64,
+    ):
+        if alpha < 0:
+            raise ValueError(f"PrioritizedReplay: alpha: expected >= 0, got {alpha}")
+        if not 0.0 <= beta0 <= beta1 <= 1.0:
+            raise ValueError(
+                f"PrioritizedReplay: beta0, beta1: expected 0 <= beta0 <= beta1 <= 1, got {beta0}, {beta1}"
+            )
+        if beta_steps < 1:
+            raise ValueError(f"PrioritizedReplay: beta_steps: expected >= 1, got {beta_steps}")
+        if not eps > 0:
+            raise ValueError(f"PrioritizedReplay: eps: expected > 0, got {eps}")
+        self.alpha, self.eps = alpha, eps
+        self.beta0, self.beta1, self.beta_steps = beta0, beta1, int(beta_steps)
+        super().__init__(
+            capacity, n_envs, n_step=n_step, gamma=gamma, seed=seed, grid_size=grid_size
+        )
+        self._sum = SumTree(self.capacity)  # p_i^alpha
+        self._min = MinTree(self.capacity)  # p_i^alpha
+        self._max = MaxTree(self.capacity)  # p_i, the raw scale
+
+    def beta(self, step: int) -> float:
+        """Importance-sampling exponent at global ``step``: linear beta0 -> beta1, then held."""
+        frac = min(max(step, 0) / self.beta_steps, 1.0)
+        return self.beta0 + frac * (self.beta1 - self.beta0)
+
+    def max_priority(self) -> float:
+        """Largest raw priority ``p_i`` in the buffer (1 while none is stored): a new one's."""
+        top = self._max.max()
+        return top if top > 0 else 1.0
+
+    def priorities(self, indices: np.ndarray) -> np.ndarray:
+        """Raw priorities ``p_i`` of slots ``indices`` (0 where not sampleable)."""
+        return np.maximum(self._max.values(indices), 0.0)
+
+    def update_priorities(self, indices: np.ndarray, td_errors: np.ndarray) -> None:
+        """Set ``p_i = |td_i| + eps`` for the sampled ``indices`` ((B,) int, (B,) float).
+
+        Slots overwritten since they were sampled are skipped; a repeated index keeps its last.
+        """
+        indices, td = np.asarray(indices), np.asarray(td_errors, dtype=np.float64)
+        if indices.shape != td.shape or indices.ndim != 1 or indices.dtype.kind not in "iu":
+            raise ValueError(
+                "update_priorities: expected (B,) integer indices and (B,) td_errors, "
+                f"got {indices.shape} {indices.dtype} and {td.shape}"
+            )
+        if not np.isfinite(td).all():
+            raise ValueError(f"update_priorities: td_errors: expected finite values, got {td}")
+        ready = self._ready.ravel()[indices]
+        self._set(indices[ready], np.abs(td[ready]) + self.eps)
+
+    def _set(self, idx: np.ndarray, priority: np.ndarray) -> None:
+        self._sum.update(idx, priority**self.alpha)
+        self._min.update(idx, priority**self.alpha)
+        self._max.update(idx, priority)
+
+    def _on_ready(self, idx: np.ndarray) -> None:
+        self._set(idx, np.full(idx.shape, self.max_priority()))
+
+    def _on_evict(self, idx: np.ndarray) -> None:
+        for tree in (self._sum, self._min, self._max):
+            tree.clear(idx)
+
+    def _draw(self, batch_size: int, step: int) -> tuple[np.ndarray, np.ndarray]:
+        segment = self._sum.total() / batch_size
+        prefix = (np.arange(batch_size) + self._rng.random(batch_size)) * segment
+        indices = self._sum.find_prefixsum(prefix)
+        # w_i / max_j w_j = (N P(i))^-beta / (N P_min)^-beta = (p_i^a / p_min^a)^-beta
+        weights = (self._sum.values(indices) / self._min.min()) ** -self.beta(step)
+        return indices, weights
+
+    def _config(self) -> dict:
+        return {
+            **super()._config(),
+            "alpha": self.alpha,
+            "beta0": self.beta0,
+            "beta1": self.beta1,
+            "beta_steps": self.beta_steps,
+            "eps": self.eps,
+        }
+
+    def _sampler_state(self) -> dict[str, np.ndarray]:
+        return {
+            "sum_tree": self._sum.nodes,
+            "min_tree": self._min.nodes,
+            "max_tree": self._max.nodes,
+        }
+
+    def _load_sampler_state(self, state: dict[str, np.ndarray]) -> None:
+        self._sum.load(state["sum_tree"])
+        self._min.load(state["min_tree"])
+        self._max.load(state["max_tree"])
+
+
+class UniformReplay(_Storage):
+    """Uniform replay: prioritized replay with P(i) = 1/N, weights of 1, no priority update."""
+
+    def beta(self, step: int) -> float:
+        """0: the weights are all 1."""
+        return 0.0
+
+    def update_priorities(self, indices: np.ndarray, td_errors: np.ndarray) -> None:
+        """No-op: every transition keeps the same priority."""
+
+    def _draw(self, batch_size: int, step: int) -> tuple[np.ndarray, np.ndarray]:
+        ready = np.flatnonzero(self._ready)
+        indices = ready[self._rng.integers(0, ready.size, batch_size)]
+        return indices, np.ones(batch_size)
+
+
+Replay = PrioritizedReplay | UniformReplay
+
+
+def make_replay(
+    kind: Literal["per", "uniform"],
+    capacity: int,
+    n_envs: int = 1,
+    *,
+    alpha: float = 0.6,
+    beta0: float = 0.4,
+    beta1: float = 1.0,
+    beta_steps: int = 100_000,
+    eps: float = 1e-6,
+    n_step: int = 1,
+    gamma: float = 0.99,
+    seed: int = 0,
+    grid_size: int = 64,
+) -> Replay:
+    """The replay buffer ``kind`` ("per" or "uniform"; uniform ignores the priority parameters)."""
+    storage = dict(n_step=n_step, gamma=gamma, seed=seed, grid_size=grid_size)
+    priority = dict(alpha=alpha, beta0=beta0, beta1=beta1, beta_steps=beta_steps, eps=eps)
+    if kind == "per":
+        return PrioritizedReplay(capacity, n_envs, **priority, **storage)
+    if kind == "uniform":
+        return UniformReplay(capacity, n_envs, **storage)
+    raise ValueError(f"make_replay: kind: expected 'per' or 'uniform', got {kind!r}")

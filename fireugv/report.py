@@ -1,0 +1,65 @@
+"""Training reports: the learning curve of a run folder (``train.csv``, ``eval.csv``) as a PNG."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+
+def read_csv(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    with path.open() as fh:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(fh)]
+
+
+def learning_curve(run: str | Path, out: str | Path | None = None) -> Path:
+    """Episode return and success rates (training, last 20 episodes) and periodic evaluation success
+    against env steps; written to ``run/learning_curve.png`` unless ``out`` says otherwise."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run = Path(run)
+    train, ev = read_csv(run / "train.csv"), read_csv(run / "eval.csv")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+    if train:
+        s = [r["step"] for r in train]
+        a.plot(s, [r["ep_return"] for r in train], label="episode return (last 20)")
+        a.set_xlabel("env steps")
+        a.set_ylabel("return")
+        b.plot(
+            s, [r["ext_rate"] for r in train], color="C1", alpha=0.6, label="train: all fires out"
+        )
+        b.plot(
+            s, [r["nav_rate"] for r in train], color="C2", alpha=0.6, label="train: reached a fire"
+        )
+    if ev:
+        s = [r["step"] for r in ev]
+        b.plot(
+            s,
+            [r["ext_success"] for r in ev],
+            "o-",
+            color="C3",
+            label="eval (maps/val): extinguished",
+        )
+        b.plot(
+            s,
+            [r["nav_success"] for r in ev],
+            "s--",
+            color="C4",
+            label="eval (maps/val): navigation",
+        )
+    b.set_ylim(-0.02, 1.02)
+    b.set_xlabel("env steps")
+    b.set_ylabel("success rate")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"learning curve: {run.name}")
+    fig.tight_layout()
+    path = Path(out) if out else run / "learning_curve.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

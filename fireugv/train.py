@@ -1,0 +1,421 @@
+"""``fireugv train``: DQN (+PER) on FireUGV-v0, collecting in worker processes while the learner trains.
+
+One loop, read in one sitting (after CleanRL's ``dqn_atari.py``)::
+
+    actions = epsilon-greedy(Q(obs))                  # epsilon: 1.0 -> 0.1 exponentially
+    envs.step_async(actions)                          # the env workers step ...
+    for each gradient step due: learner.update(replay.sample())   # ... while the learner trains
+    next_obs, ... = envs.step_wait()
+    replay.add(real transitions only)                 # Gymnasium 1.x next-step autoreset: the step
+                                                      # after an episode end is the reset, not a move
+    every target_update steps: copy the target net; every eval_every: evaluate on maps/val;
+    every checkpoint_every: atomic checkpoint (model, optimizer, replay, schedules, RNG states)
+
+The run folder holds ``config.yaml`` (the resolved config), ``meta.json`` (package version, git
+commit, command), ``train.csv``, ``eval.csv``, ``checkpoints/last.pt`` (+ ``replay_<step>.npz``),
+``best.pt`` (best periodic evaluation, a policy file for ``fireugv evaluate --policy``) and
+``learning_curve.png``. ``resume=True`` continues a killed run from ``last.pt``: the same step, the
+same epsilon/beta schedules, the same replay contents and RNG states.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import subprocess
+import sys
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .config import RunConfig, from_dict, to_dict
+from .errors import ConfigError, FireUGVError
+
+# fields that may differ between a checkpoint's config and the one a run resumes with
+RESUMABLE = {"train.steps", "train.log_every", "train.eval_every", "train.eval_episodes",
+             "train.checkpoint_every", "learner.bf16", "learner.channels_last", "learner.compile",
+             "learner.threads"}  # fmt: skip
+
+
+def git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent,
+                             capture_output=True, text=True, timeout=5)  # fmt: skip
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def config_diff(a: dict, b: dict, prefix: str = "") -> list[str]:
+    """Dotted names of the fields where two config dicts differ."""
+    out = []
+    for k in sorted(set(a) | set(b)):
+        name = f"{prefix}{k}"
+        va, vb = a.get(k), b.get(k)
+        if isinstance(va, dict) and isinstance(vb, dict):
+            out += config_diff(va, vb, name + ".")
+        elif va != vb:
+            out.append(name)
+    return out
+
+
+def atomic_save(obj, path: Path) -> None:
+    import torch
+
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def make_envs(cfg: RunConfig, n: int):
+    """``n`` FireUGV-v0 envs: worker processes (``AsyncVectorEnv``) for n > 1, in-process for 1."""
+    import gymnasium as gym
+    from gymnasium.vector import AsyncVectorEnv, AutoresetMode, SyncVectorEnv
+
+    import fireugv  # noqa: F401
+
+    maps, env_cfg = cfg.train.maps, cfg.env
+
+    def make():
+        return gym.make("FireUGV-v0", maps=maps, config=env_cfg)
+
+    if n == 1:
+        return SyncVectorEnv([make], autoreset_mode=AutoresetMode.NEXT_STEP)
+    return AsyncVectorEnv([make] * n, context="spawn", autoreset_mode=AutoresetMode.NEXT_STEP)
+
+
+class Trainer:
+    """One training run in ``out``; ``run()`` trains to ``cfg.train.steps`` and returns a summary."""
+
+    def __init__(self, cfg: RunConfig, out: str | Path, resume: bool = False,
+                 progress: bool = True, command: str | None = None):  # fmt: skip
+        self.out, self.progress = Path(out), progress
+        self.ckpt_dir = self.out / "checkpoints"
+        last = self.ckpt_dir / "last.pt"
+        self.resume_from = None
+        if last.exists():
+            if not resume:
+                raise FireUGVError(
+                    f"{self.out}: holds a run already (checkpoints/last.pt); pass --resume to "
+                    "continue it or choose another --out"
+                )
+            self.resume_from = last
+            cfg = self._checked_resume_config(cfg, last)
+        elif resume and self.out.exists() and any(self.out.iterdir()):
+            raise FireUGVError(f"{self.out}: --resume given but there is no checkpoints/last.pt")
+        if cfg.replay.beta_steps == 0:
+            cfg = dataclasses.replace(
+                cfg, replay=dataclasses.replace(cfg.replay, beta_steps=cfg.train.steps)
+            )
+        self.cfg = cfg
+        self._validate(cfg)
+        self.command = command or " ".join(sys.argv)
+
+    # ------------------------------------------------------------------ setup
+    @staticmethod
+    def _validate(cfg: RunConfig) -> None:
+        t, d = cfg.train, cfg.dqn
+        if cfg.replay.kind not in ("per", "uniform"):
+            raise ConfigError(f"replay.kind: expected per or uniform, got {cfg.replay.kind!r}")
+        for name, v in (("train.steps", t.steps), ("train.n_envs", t.n_envs),
+                        ("train.train_freq", t.train_freq), ("dqn.batch_size", d.batch_size),
+                        ("dqn.n_step", d.n_step), ("dqn.target_update", d.target_update),
+                        ("replay.capacity", cfg.replay.capacity)):  # fmt: skip
+            if v < 1:
+                raise ConfigError(f"{name}: expected a positive integer, got {v}")
+        if not 0 < d.eps_end <= d.eps_start <= 1:
+            raise ConfigError(f"dqn.eps_start/eps_end: expected 0 < end <= start <= 1, got "
+                              f"{d.eps_start} -> {d.eps_end}")  # fmt: skip
+
+    def _checked_resume_config(self, cfg: RunConfig, last: Path) -> RunConfig:
+        from .agent.policy import load_checkpoint
+
+        saved = load_checkpoint(last)["run_config"]
+        diff = [k for k in config_diff(to_dict(saved), to_dict(cfg)) if k not in RESUMABLE]
+        if cfg.replay.beta_steps == 0:  # "the run's budget": the saved run resolved it already
+            diff = [k for k in diff if k != "replay.beta_steps"]
+        if diff:
+            raise FireUGVError(
+                f"{last}: was trained with another config; it differs in {', '.join(diff)}. "
+                "Resume with the run's own config.yaml or start a new --out"
+            )
+        # the resumable fields come from the new config (a longer budget, other speed options)
+        train = {
+            k.split(".")[1]: getattr(cfg.train, k.split(".")[1])
+            for k in RESUMABLE
+            if k.startswith("train.")
+        }
+        return dataclasses.replace(
+            saved, learner=cfg.learner, train=dataclasses.replace(saved.train, **train)
+        )
+
+    def _build(self) -> None:
+        import torch
+
+        from .agent.dqn import DQNLearner
+        from .agent.replay import make_replay
+        from .agent.schedules import ExponentialSchedule
+
+        c = self.cfg
+        torch.set_num_threads(max(1, c.learner.threads))
+        self.learner = DQNLearner(c.dqn, c.learner, 5, c.env.observation.size, seed=c.train.seed)
+        r = c.replay
+        self.replay = make_replay(r.kind, r.capacity, n_envs=c.train.n_envs, alpha=r.alpha,
+                                  beta0=r.beta0, beta1=r.beta1, beta_steps=r.beta_steps, eps=r.eps,
+                                  n_step=c.dqn.n_step, gamma=c.dqn.gamma, seed=c.train.seed + 1)  # fmt: skip
+        self.epsilon = ExponentialSchedule(c.dqn.eps_start, c.dqn.eps_end, c.dqn.eps_steps)
+        self.rng = np.random.default_rng(c.train.seed + 2)
+        self.step, self.episodes, self.best, self.restarts = 0, 0, (-1.0, -1.0), 0
+        self.recent = deque(maxlen=20)  # last episodes: (return, all out, reached, length)
+
+    def _write_run_files(self) -> None:
+        import yaml
+
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.ckpt_dir.mkdir(exist_ok=True)
+        (self.out / "config.yaml").write_text(yaml.safe_dump(to_dict(self.cfg), sort_keys=False))
+        meta = {"version": __version__, "commit": git_commit(), "command": self.command,
+                "resumed_from": str(self.resume_from) if self.resume_from else None,
+                "python": sys.version.split()[0]}  # fmt: skip
+        (self.out / "meta.json").write_text(json.dumps(meta, indent=2))
+
+    # ------------------------------------------------------------------ checkpoints
+    def _policy_dict(self) -> dict:
+        from .agent.policy import FORMAT
+
+        return {"format": FORMAT, "net": self.learner.net.state_dict(), "config": to_dict(self.cfg),
+                "step": self.step, "version": __version__, "commit": git_commit()}  # fmt: skip
+
+    def save_checkpoint(self) -> Path:
+        """Replay first, then ``last.pt`` pointing at it (each atomic), then old replays go."""
+        d = self._policy_dict()
+        replay_file = None
+        if self.cfg.train.save_replay:
+            replay_file = f"replay_{self.step:09d}.npz"
+            self.replay.save(self.ckpt_dir / replay_file)
+        d.update(learner=self.learner.state_dict(), episodes=self.episodes, best=list(self.best),
+                 restarts=self.restarts, recent=[list(x) for x in self.recent],
+                 rng=self.rng.bit_generator.state, replay_file=replay_file)  # fmt: skip
+        last = self.ckpt_dir / "last.pt"
+        atomic_save(d, last)
+        for old in self.ckpt_dir.glob("replay_*.npz"):
+            if old.name != replay_file:
+                old.unlink()
+        return last
+
+    def _load_checkpoint(self, path: Path) -> None:
+        from .agent.policy import load_checkpoint
+
+        ck = load_checkpoint(path)
+        self.learner.load_state_dict(ck["learner"])
+        self.step, self.episodes, self.best = (
+            int(ck["step"]),
+            int(ck["episodes"]),
+            tuple(ck["best"]),
+        )
+        self.restarts = int(ck["restarts"]) + 1
+        self.recent.extend(tuple(x) for x in ck["recent"])
+        self.rng.bit_generator.state = ck["rng"]
+        if ck["replay_file"]:
+            f = self.ckpt_dir / ck["replay_file"]
+            if not f.is_file():
+                raise FireUGVError(f"{path}: its replay buffer {f} is missing")
+            self.replay.load(f)
+            self.replay.cut()  # the episodes it was collecting are gone: new ones start
+
+    # ------------------------------------------------------------------ the loop
+    def run(self) -> dict:
+        from tqdm import tqdm
+
+        from .agent.dqn import obs_to_arrays
+
+        self._build()
+        if self.resume_from:
+            self._load_checkpoint(self.resume_from)
+        self._write_run_files()
+        c, t = self.cfg, self.cfg.train
+        envs = make_envs(c, t.n_envs)
+        # a resumed run starts fresh episodes from seeds of its own (restarts), not the first ones
+        obs, _ = envs.reset(
+            seed=[t.seed * 1000 + self.restarts * t.n_envs + i for i in range(t.n_envs)]
+        )
+        prev_done = np.zeros(t.n_envs, bool)
+        ep_ret = np.zeros(t.n_envs)
+        logs = _CsvLog(self.out / "train.csv", resume=self.resume_from is not None)
+        bar = tqdm(total=t.steps, initial=self.step, unit="step", desc="train", disable=not self.progress,
+                   dynamic_ncols=True, mininterval=0.5 if sys.stderr.isatty() else 30)  # fmt: skip
+        due, stats, t0, s0 = 0.0, [], time.perf_counter(), self.step  # t0, s0: the rate's window
+        marks = {k: self.step // v if v else 0 for k, v in (("log", t.log_every), ("eval", t.eval_every),
+                 ("ckpt", t.checkpoint_every), ("target", c.dqn.target_update))}  # fmt: skip
+        try:
+            while self.step < t.steps:
+                grid, vel = obs_to_arrays(obs)
+                eps = self.epsilon(self.step)
+                if self.step < t.learning_starts:
+                    actions = self.rng.integers(5, size=t.n_envs)
+                else:
+                    actions = self.learner.act(grid, vel, eps, self.rng)
+                _step_async(envs, actions)
+                for _ in range(int(due)):  # the learner trains while the workers step
+                    batch = self.replay.sample(c.dqn.batch_size, self.step)
+                    info = self.learner.update(batch)
+                    self.replay.update_priorities(batch.indices, info["td_abs"])
+                    stats.append((info["loss"], info["q"]))
+                due -= int(due)
+                next_obs, rew, term, trunc, infos = _step_wait(envs)
+                if not np.all(np.isfinite(rew)):
+                    raise FloatingPointError(
+                        f"env returned a non-finite reward {rew} at step {self.step}"
+                    )
+                valid = ~prev_done
+                self.replay.add(obs, actions, rew, next_obs, term, trunc, valid)
+                n = int(valid.sum())
+                self.step += n
+                bar.update(n)
+                if self.step >= t.learning_starts and len(self.replay) >= c.dqn.batch_size:
+                    due += n / t.train_freq
+                ep_ret += np.where(valid, rew, 0.0)
+                done = (term | trunc) & valid
+                for i in np.flatnonzero(done):
+                    self.episodes += 1
+                    self.recent.append((float(ep_ret[i]), bool(term[i]), bool(infos["reached_fire"][i]),
+                                        int(infos["step"][i])))  # fmt: skip
+                    ep_ret[i] = 0.0
+                prev_done, obs = term | trunc, next_obs
+                if self._crossed(marks, "target", c.dqn.target_update):
+                    self.learner.sync_target()
+                if self._crossed(marks, "log", t.log_every):
+                    row = self._log_row(eps, stats, (self.step - s0) / (time.perf_counter() - t0))
+                    logs.write(row)
+                    stats, t0, s0 = [], time.perf_counter(), self.step
+                    bar.set_postfix(sps=f"{row['steps_per_s']:.0f}", ret=f"{row['ep_return']:.1f}",
+                                    ext=f"{row['ext_rate']:.2f}", eps=f"{eps:.2f}")  # fmt: skip
+                if t.eval_every and self._crossed(marks, "eval", t.eval_every):
+                    self.periodic_eval()
+                    t0, s0 = time.perf_counter(), self.step  # steps/s counts training only
+                if self._crossed(marks, "ckpt", t.checkpoint_every):
+                    self.save_checkpoint()
+                    t0, s0 = time.perf_counter(), self.step
+        finally:
+            bar.close()
+            envs.close()
+            logs.close()
+        self.save_checkpoint()
+        if t.eval_every and not (self.out / "eval.csv").exists():
+            self.periodic_eval()
+        self.plot()
+        return {
+            "step": self.step,
+            "episodes": self.episodes,
+            "best": self.best,
+            "out": str(self.out),
+        }
+
+    def periodic_eval(self) -> dict:
+        """Evaluate the current greedy policy on ``eval_maps``; keep ``best.pt`` by success."""
+        from .evaluate import evaluate
+
+        t = self.cfg.train
+        policy = self.ckpt_dir / "policy.pt"
+        atomic_save(self._policy_dict(), policy)
+        res = evaluate([str(policy)], t.eval_maps, t.eval_episodes, seed=100_000,
+                       out=self.out / "eval" / f"step_{self.step:09d}", workers=min(2, t.eval_episodes),
+                       config=self.cfg.env, progress=False)  # fmt: skip
+        r = res[str(policy)]
+        row = {"step": self.step, "nav_success": r["nav_success"], "ext_success": r["ext_success"],
+               "tte_with_failures_s": r["tte_with_failures_mean"], "collisions_per_episode": r["collisions_per_episode"],
+               "return": r["return_mean"]}  # fmt: skip
+        log = _CsvLog(self.out / "eval.csv", resume=True)
+        log.write(row)
+        log.close()
+        score = (r["ext_success"], r["nav_success"])
+        if score > tuple(self.best):
+            self.best = score
+            atomic_save(self._policy_dict() | {"eval": row}, self.out / "best.pt")
+        return row
+
+    def plot(self) -> None:
+        from .report import learning_curve
+
+        learning_curve(self.out)
+
+    # ------------------------------------------------------------------ pieces
+    def _crossed(self, marks: dict, key: str, every: int) -> bool:
+        k = self.step // every
+        if k > marks[key]:
+            marks[key] = k
+            return True
+        return False
+
+    def _log_row(self, eps: float, stats: list, sps: float) -> dict:
+        rec = list(self.recent)
+        mean = lambda i: float(np.mean([x[i] for x in rec])) if rec else float("nan")  # noqa: E731
+        return {"step": self.step, "episodes": self.episodes, "ep_return": mean(0), "ext_rate": mean(1),
+                "nav_rate": mean(2), "ep_length": mean(3),
+                "loss": float(np.mean([s[0] for s in stats])) if stats else float("nan"),
+                "q_mean": float(np.mean([s[1] for s in stats])) if stats else float("nan"),
+                "epsilon": eps, "beta": self.replay.beta(self.step), "updates": self.learner.updates,
+                "steps_per_s": sps}  # fmt: skip
+
+
+def _step_async(envs, actions) -> None:
+    if hasattr(envs, "step_async"):
+        envs.step_async(actions)
+    else:
+        envs._pending = actions
+
+
+def _step_wait(envs):
+    if hasattr(envs, "step_wait"):
+        return envs.step_wait()
+    return envs.step(envs._pending)
+
+
+class _CsvLog:
+    """Rows appended to a CSV (and to TensorBoard when it is installed)."""
+
+    def __init__(self, path: Path, resume: bool):
+        self.path, self.fh, self.writer = path, None, None
+        self.append = resume and path.exists()
+        self.tb = None
+        try:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self.tb = SummaryWriter(str(path.parent / "tb"))
+        except ImportError:
+            pass
+
+    def write(self, row: dict) -> None:
+        if self.fh is None:
+            self.fh = self.path.open("a" if self.append else "w", newline="")
+            self.writer = csv.DictWriter(self.fh, fieldnames=list(row))
+            if not self.append:
+                self.writer.writeheader()
+        self.writer.writerow(row)
+        self.fh.flush()
+        if self.tb is not None:
+            for k, v in row.items():
+                if k != "step":
+                    self.tb.add_scalar(f"{self.path.stem}/{k}", v, row["step"])
+
+    def close(self) -> None:
+        if self.fh is not None:
+            self.fh.close()
+        if self.tb is not None:
+            self.tb.close()
+
+
+def load_run_config(path: str | Path | None, overrides: dict | None = None) -> RunConfig:
+    """``configs/*.yaml`` (fields of ``RunConfig``) applied to the defaults, then ``overrides``."""
+    from .config import load_config, override
+
+    cfg = load_config(path, RunConfig()) if path else RunConfig()
+    return override(cfg, overrides or {}, "overrides")
+
+
+__all__ = ["Trainer", "load_run_config", "config_diff", "from_dict"]

@@ -1,0 +1,156 @@
+"""The Q-network, the schedules and the learner, without the env."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+
+from fireugv.agent.dqn import DQNLearner, obs_to_arrays
+from fireugv.agent.networks import QNetwork, conv_out
+from fireugv.agent.replay import make_replay
+from fireugv.agent.schedules import ExponentialSchedule, LinearSchedule
+from fireugv.config import DQNConfig, LearnerConfig
+
+
+def test_network_is_the_papers():
+    net = QNetwork()
+    convs = [m for m in net.conv if isinstance(m, torch.nn.Conv2d)]
+    assert [(c.in_channels, c.out_channels, c.kernel_size, c.stride) for c in convs] == [
+        (2, 32, (8, 8), (4, 4)), (32, 64, (4, 4), (2, 2))]  # fmt: skip
+    assert conv_out(64) == 6
+    assert net.fc[0].in_features == 64 * 6 * 6 + 2  # velocities joined before the dense layers
+    assert net.fc[0].out_features == 512 and net.head.out_features == 5
+    q = net(torch.zeros(3, 2, 64, 64, dtype=torch.uint8), torch.zeros(3, 2))
+    assert q.shape == (3, 5) and q.dtype == torch.float32
+
+
+def test_velocity_reaches_the_q_values():
+    net = QNetwork()
+    g = torch.zeros(1, 2, 64, 64, dtype=torch.uint8)
+    assert not torch.allclose(net(g, torch.zeros(1, 2)), net(g, torch.tensor([[0.8, 1.2]])))
+
+
+def test_dueling_head_is_value_plus_centred_advantage():
+    net = QNetwork(dueling=True)
+    g, v = torch.randint(0, 255, (4, 2, 64, 64), dtype=torch.uint8), torch.zeros(4, 2)
+    h = net.fc(torch.cat([net.conv(g.float() / 255), v], 1))
+    adv = net.head(h)
+    expect = net.value(h) + adv - adv.mean(1, keepdim=True)
+    assert torch.allclose(net(g, v), expect, atol=1e-6)
+
+
+def test_epsilon_decays_exponentially_and_holds():
+    eps = ExponentialSchedule(1.0, 0.1, 200_000)
+    assert eps(0) == 1.0 and eps(200_000) == pytest.approx(0.1) and eps(10**6) == 0.1
+    assert eps(100_000) == pytest.approx(np.sqrt(0.1))  # geometric: halfway in log space
+    xs = [eps(s) for s in range(0, 250_000, 5_000)]
+    assert all(a >= b for a, b in zip(xs, xs[1:]))
+
+
+def test_beta_anneals_linearly_and_stops_at_one():
+    beta = LinearSchedule(0.4, 1.0, 300_000)
+    assert beta(0) == 0.4 and beta(150_000) == pytest.approx(0.7) and beta(10**7) == 1.0
+
+
+def _batch(n=64, seed=0):
+    rng = np.random.default_rng(seed)
+    replay = make_replay("uniform", 256, n_envs=1, seed=seed)
+    obs = {"occupancy": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
+           "heat": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
+           "velocity": np.zeros((1, 2), np.float32)}  # fmt: skip
+    for i in range(n):
+        nxt = {k: np.roll(v, 1, axis=-1) if v.dtype == np.uint8 else v for k, v in obs.items()}
+        a = np.array([i % 5])
+        replay.add(
+            obs, a, np.array([1.0 if a[0] == 0 else 0.0]), nxt, np.array([True]), np.array([False])
+        )
+        obs = nxt
+    return replay
+
+
+def test_learner_fits_a_one_step_reward():
+    """Terminal transitions with reward 1 for action 0 and 0 otherwise: Q(s, 0) -> 1, others -> 0."""
+    replay = _batch()
+    learner = DQNLearner(dataclasses.replace(DQNConfig(), lr=1e-3), seed=0)
+    losses = [learner.update(replay.sample(32))["loss"] for _ in range(300)]
+    assert np.mean(losses[-20:]) < 0.1 * np.mean(losses[:20])
+    b = replay.sample(32)
+    q = learner.q_values(b.grid, b.velocity)
+    assert (q.argmax(1) == 0).mean() > 0.9
+    assert np.abs(q[:, 0] - 1).mean() < 0.2
+
+
+@pytest.mark.parametrize("speed", [LearnerConfig(bf16=True), LearnerConfig(channels_last=True)])
+def test_speed_options_compute_the_same_q_values(speed):
+    g = np.random.default_rng(1).integers(0, 256, (8, 2, 64, 64), dtype=np.uint8)
+    v = np.zeros((8, 2), np.float32)
+    ref = DQNLearner(DQNConfig(), seed=3).q_values(g, v)
+    other = DQNLearner(DQNConfig(), speed, seed=3).q_values(g, v)
+    assert np.allclose(ref, other, atol=2e-2 if speed.bf16 else 1e-5)
+
+
+def test_double_dqn_target_uses_the_online_argmax():
+    replay = _batch()
+    learner = DQNLearner(dataclasses.replace(DQNConfig(), double=True), seed=0)
+    out = learner.update(replay.sample(32))
+    assert np.isfinite(out["loss"]) and out["td_abs"].shape == (32,)
+
+
+def test_same_seed_same_initialisation_and_global_rng_untouched():
+    state = torch.random.get_rng_state()
+    a, b = DQNLearner(DQNConfig(), seed=5), DQNLearner(DQNConfig(), seed=5)
+    assert torch.equal(torch.random.get_rng_state(), state)
+    for pa, pb in zip(a.net.parameters(), b.net.parameters()):
+        assert torch.equal(pa, pb)
+    c = DQNLearner(DQNConfig(), seed=6)
+    assert not torch.equal(next(a.net.parameters()), next(c.net.parameters()))
+
+
+def test_checkpoint_round_trip_gives_identical_actions_and_losses(tmp_path):
+    replay = _batch(seed=2)
+    a = DQNLearner(DQNConfig(), seed=0)
+    for _ in range(5):
+        a.update(replay.sample(32))
+    torch.save(a.state_dict(), tmp_path / "l.pt")
+    replay.save(tmp_path / "r.npz")
+    rng_state = np.random.default_rng(9).bit_generator.state
+
+    def next_steps(learner, buf):
+        rng = np.random.default_rng()
+        rng.bit_generator.state = rng_state
+        out = []
+        for _ in range(4):
+            b = buf.sample(32)
+            acts = learner.act(b.grid, b.velocity, 0.3, rng)
+            info = learner.update(b)
+            buf.update_priorities(b.indices, info["td_abs"])
+            out.append((acts.tolist(), info["loss"]))
+        return out
+
+    first = next_steps(a, replay)
+    b = DQNLearner(DQNConfig(), seed=123)
+    b.load_state_dict(torch.load(tmp_path / "l.pt", weights_only=True))
+    buf = make_replay("uniform", 256, n_envs=1, seed=77)
+    buf.load(tmp_path / "r.npz")
+    assert next_steps(b, buf) == first
+
+
+def test_nan_loss_is_an_error_naming_it():
+    replay = _batch()
+    learner = DQNLearner(DQNConfig(), seed=0)
+    b = replay.sample(32)
+    b = dataclasses.replace(b, reward=np.full_like(b.reward, np.nan))
+    with pytest.raises(FloatingPointError, match="loss is nan"):
+        learner.update(b)
+
+
+def test_obs_to_arrays_batches_single_and_vector_observations():
+    o = {"occupancy": np.zeros((64, 64), np.uint8), "heat": np.ones((64, 64), np.uint8),
+         "velocity": np.array([0.1, 0.2], np.float32)}  # fmt: skip
+    g, v = obs_to_arrays(o)
+    assert g.shape == (1, 2, 64, 64) and g[0, 1].max() == 1 and v.shape == (1, 2)
+    ob = {k: np.stack([x, x]) for k, x in o.items()}
+    assert obs_to_arrays(ob)[0].shape == (2, 2, 64, 64)

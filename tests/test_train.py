@@ -1,0 +1,171 @@
+"""Training end to end on a tiny corridor: the run folder, checkpoints, resume, refusal, learning."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from fireugv.agent.policy import DQNPolicy, load_checkpoint
+from fireugv.config import RunConfig, override
+from fireugv.errors import FireUGVError
+from fireugv.train import Trainer, config_diff, load_run_config
+
+TINY_MAP = {
+    "name": "tiny_corridor",
+    "walls": [{"from": [0, 0], "to": [5, 0]}, {"from": [5, 0], "to": [5, 2]},
+              {"from": [5, 2], "to": [0, 2]}, {"from": [0, 2], "to": [0, 0]}],
+    "spawn_zones": [{"center": [0.8, 1.0], "size": [0.2, 0.2], "yaw": 0.0}],
+    "fire_zones": [{"center": [3.9, 1.0], "size": [0.2, 0.2]}],
+    "fire_count": [1, 1], "smoke": {"emission": 0.0},
+}  # fmt: skip
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    d = tmp_path / "maps"
+    d.mkdir()
+    (d / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    return str(d)
+
+
+def tiny_config(maps: str, **train) -> RunConfig:
+    t = {"steps": 240, "maps": maps, "eval_maps": maps, "n_envs": 1, "learning_starts": 64,
+         "train_freq": 2, "log_every": 40, "eval_every": 0, "checkpoint_every": 80, **train}  # fmt: skip
+    return override(RunConfig(), {
+        "env": {"max_steps": 30, "mapping": {"pose": "ground_truth"}},
+        "dqn": {"eps_steps": 200, "target_update": 50, "batch_size": 16},
+        "replay": {"capacity": 1000}, "train": t,
+    })  # fmt: skip
+
+
+def rows(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_run_folder_holds_config_meta_logs_checkpoint_and_curve(tiny, tmp_path):
+    out = tmp_path / "run"
+    cfg = tiny_config(tiny, eval_every=120, eval_episodes=1)
+    res = Trainer(cfg, out, progress=False).run()
+    assert res["step"] == 240
+    saved = yaml.safe_load((out / "config.yaml").read_text())
+    assert saved["train"]["steps"] == 240 and saved["replay"]["kind"] == "per"
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["version"] and len(meta["commit"]) > 0
+    log = rows(out / "train.csv")
+    assert [int(r["step"]) for r in log] == [40, 80, 120, 160, 200, 240]
+    assert float(log[-1]["epsilon"]) < float(log[0]["epsilon"])
+    assert int(log[-1]["updates"]) > 0
+    ev = rows(out / "eval.csv")
+    assert [int(r["step"]) for r in ev] == [120, 240]
+    assert (out / "best.pt").is_file() and (out / "learning_curve.png").stat().st_size > 5000
+    ck = load_checkpoint(out / "checkpoints" / "last.pt")
+    assert ck["step"] == 240 and (out / "checkpoints" / ck["replay_file"]).is_file()
+    assert len(list((out / "checkpoints").glob("replay_*.npz"))) == 1  # old replays removed
+    policy = DQNPolicy(out / "best.pt")
+    obs = {"occupancy": np.zeros((64, 64), np.uint8), "heat": np.zeros((64, 64), np.uint8),
+           "velocity": np.zeros(2, np.float32)}  # fmt: skip
+    assert policy.act(obs) in range(5)
+
+
+def test_resume_continues_step_schedules_and_updates(tiny, tmp_path):
+    out = tmp_path / "run"
+    Trainer(tiny_config(tiny, steps=120), out, progress=False).run()
+    first = load_checkpoint(out / "checkpoints" / "last.pt")
+    res = Trainer(tiny_config(tiny, steps=240), out, resume=True, progress=False).run()
+    assert res["step"] == 240
+    last = load_checkpoint(out / "checkpoints" / "last.pt")
+    assert last["learner"]["updates"] > first["learner"]["updates"]  # counters continue
+    assert last["restarts"] == 1
+    log = rows(out / "train.csv")
+    assert [int(r["step"]) for r in log] == [40, 80, 120, 160, 200, 240]  # appended, not restarted
+    from fireugv.agent.schedules import ExponentialSchedule
+
+    eps = ExponentialSchedule(1.0, 0.1, 200)
+    for r in log:  # epsilon continues its schedule from the resumed step, not from 1.0
+        assert float(r["epsilon"]) == pytest.approx(eps(int(r["step"])), rel=0.2)
+    assert json.loads((out / "meta.json").read_text())["resumed_from"].endswith("last.pt")
+
+
+def test_resume_from_a_killed_run_keeps_its_checkpoint(tiny, tmp_path, monkeypatch):
+    """Killed between checkpoints: the last checkpoint survives and the run resumes from it."""
+    out = tmp_path / "run"
+    cfg = tiny_config(tiny, steps=240)
+    import fireugv.train as train_mod
+
+    real = train_mod.Trainer.save_checkpoint
+    calls = {"n": 0}
+
+    def dying(self):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt  # killed while about to write the second checkpoint
+        return real(self)
+
+    monkeypatch.setattr(train_mod.Trainer, "save_checkpoint", dying)
+    with pytest.raises(KeyboardInterrupt):
+        Trainer(cfg, out, progress=False).run()
+    monkeypatch.undo()
+    assert load_checkpoint(out / "checkpoints" / "last.pt")["step"] == 80
+    assert Trainer(cfg, out, resume=True, progress=False).run()["step"] == 240
+
+
+def test_an_existing_run_is_not_overwritten(tiny, tmp_path):
+    out = tmp_path / "run"
+    Trainer(tiny_config(tiny, steps=80), out, progress=False).run()
+    with pytest.raises(FireUGVError, match="--resume"):
+        Trainer(tiny_config(tiny, steps=80), out)
+
+
+def test_checkpoint_from_another_config_is_refused(tiny, tmp_path):
+    out = tmp_path / "run"
+    Trainer(tiny_config(tiny, steps=80), out, progress=False).run()
+    other = override(tiny_config(tiny, steps=160), {"dqn": {"dueling": True}})
+    with pytest.raises(FireUGVError, match="dqn.dueling"):
+        Trainer(other, out, resume=True)
+
+
+def test_foreign_or_missing_checkpoints_get_clear_errors(tmp_path):
+    with pytest.raises(FireUGVError, match="not found"):
+        DQNPolicy(tmp_path / "nope.pt")
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(FireUGVError, match="not a readable"):
+        DQNPolicy(bad)
+
+
+def test_presets_override_only_what_they_name():
+    paper = load_run_config("configs/paper.yaml")
+    assert paper == RunConfig()  # the defaults are the paper's
+    assert config_diff(
+        paper.__dict__ and _d(paper), _d(load_run_config("configs/no_per.yaml"))
+    ) == ["replay.kind"]
+    assert config_diff(_d(paper), _d(load_run_config("configs/no_fusion.yaml"))) == [
+        "env.perception.mode"
+    ]
+
+
+def _d(cfg):
+    from fireugv.config import to_dict
+
+    return to_dict(cfg)
+
+
+def test_dqn_learns_the_tiny_task_better_than_random(tiny, tmp_path):
+    """Facing a fire 3 m down a corridor: 1,500 steps teach it to drive there (random does not);
+    spraying long enough to put the fire out takes longer than a test's budget."""
+    from fireugv.evaluate import evaluate
+
+    cfg = override(tiny_config(tiny, steps=1500, learning_starts=200, train_freq=2, checkpoint_every=1500),
+                   {"dqn": {"eps_steps": 1000, "lr": 5e-4, "target_update": 200, "batch_size": 32}})  # fmt: skip
+    out = tmp_path / "run"
+    Trainer(cfg, out, progress=False).run()
+    res = evaluate([str(out / "checkpoints" / "last.pt"), "random"], tiny, 6, seed=0,
+                   out=tmp_path / "eval", workers=1, config=cfg.env, progress=False)  # fmt: skip
+    dqn, rnd = res[str(out / "checkpoints" / "last.pt")], res["random"]
+    assert dqn["return_mean"] > rnd["return_mean"] + 3.0, (dqn["return_mean"], rnd["return_mean"])
+    assert dqn["nav_success"] >= 0.8 and rnd["nav_success"] <= 0.2  # it drives to the fire
