@@ -5,7 +5,7 @@ Stable-Baselines3's DQN beside ours on the same env and hyperparameters.
         [--capacity 50000] [--sample-calls 2000]
         [--updates 20] [--rounds 5] [--learn-updates 40] [--no-compile]
         [--train-steps 3500] [--train-learning-starts 500]
-        [--sb3-steps 10000] [--sb3-learning-starts 1000] [--eval-per-map 2]
+        [--sb3-steps 8000] [--sb3-learning-starts 1000] [--eval-per-map 2]
         [--json results/bench_agent.json] [--out results/bench_agent.md]
 
 1. ``replay``: ``PrioritizedReplay`` and ``UniformReplay`` at ``capacity`` (two sub-envs, random
@@ -17,9 +17,9 @@ Stable-Baselines3's DQN beside ours on the same env and hyperparameters.
    interleaved over ``rounds`` rounds of ``updates`` updates and report the median round. Each first
    fits a fixed synthetic batch with discount 0 (the target is the reward: a regression) for
    ``learn_updates`` updates from the same initial weights: its final loss beside fp32's shows the
-   option still learns. Rows marked * swap ``torch.optim.Adam(fused=True)`` into the learner here
-   only (not a ``LearnerConfig`` option). One bf16 update also runs under ``ONEDNN_VERBOSE`` to list
-   the oneDNN kernels (AMX or not).
+   option still learns. Rows marked * rebuild the learner's optimiser here only (not a
+   ``LearnerConfig`` option): ``Adam(fused=False)``, the per-parameter loop it used before. One
+   bf16 update also runs under ``ONEDNN_VERBOSE`` to list the oneDNN kernels (AMX or not).
 3. ``train``: ``fireugv.train.Trainer`` (PER, evaluation off) on maps/train for ``train_steps``
    with one and two env workers: steps/s before and after ``learning_starts`` from ``train.csv``,
    the wall time of ``run()``, and the 300,000-step protocol's minutes extrapolated from them.
@@ -62,8 +62,7 @@ VARIANTS = {
     "bf16 + channels_last": ({"bf16": True, "channels_last": True}, 1, {}),
     "compile": ({"compile": True}, 1, {}),
     "threads 2": ({"threads": 2}, 2, {}),
-    "fused Adam*": ({}, 1, {"fused": True}),
-    "bf16 + fused Adam*": ({"bf16": True}, 1, {"fused": True}),
+    "unfused Adam*": ({}, 1, {"fused": False}),
 }
 QUICK = dict(capacity=2_000, sample_calls=50, updates=2, rounds=2, learn_updates=5, compile=False,
              train_steps=120, train_learning_starts=60, train_envs=(1,), sb3_steps=160,
@@ -571,7 +570,7 @@ def bench_sb3(steps: int, learning_starts: int, n_envs: int, per_map: int, max_s
 def run(parts: tuple = ("replay", "learner", "train", "sb3"), seed: int = 0, capacity: int = 50_000,
         sample_calls: int = 2_000, updates: int = 20, rounds: int = 5, learn_updates: int = 40,
         compile: bool = True, train_steps: int = 3_500, train_learning_starts: int = 500,
-        train_envs: tuple = (1, 2), sb3_steps: int = 10_000, sb3_learning_starts: int = 1_000,
+        train_envs: tuple = (1, 2), sb3_steps: int = 8_000, sb3_learning_starts: int = 1_000,
         sb3_envs: int = 2, eval_per_map: int = 2, eval_max_steps: int = 500) -> dict:  # fmt: skip
     """Run the benchmark ``parts``; returns their numbers and the settings."""
     settings = {k: v for k, v in locals().items()}
@@ -638,7 +637,7 @@ def _table_learner(res: dict, cpu: dict) -> list[str]:
     lines = ["## Learner (`DQNLearner.update`, batch 32)", "",
              f"{s['rounds']} interleaved rounds of {s['updates']} updates, median round; learns: loss "
              f"after {s['learn_updates']} updates on a fixed regression batch (discount 0) under half "
-             "its first and within 1.5x fp32's. * = `Adam(fused=True)` swapped in by the benchmark only.",
+             "its first and within 1.5x fp32's. * = `Adam(fused=False)` (the per-parameter loop) swapped in by the benchmark only.",
              "", "| option | updates/s | ms / update | vs fp32 | first loss | loss after fit | vs fp32 | learns |",
              "|---|---:|---:|---:|---:|---:|---:|---|"]  # fmt: skip
     for name, r in res["learner"]["variants"].items():
@@ -732,7 +731,7 @@ def main(argv=None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     for name, default in (("capacity", 50_000), ("sample-calls", 2_000), ("updates", 20), ("rounds", 5),
                           ("learn-updates", 40), ("train-steps", 3_500), ("train-learning-starts", 500),
-                          ("sb3-steps", 10_000), ("sb3-learning-starts", 1_000), ("sb3-envs", 2),
+                          ("sb3-steps", 8_000), ("sb3-learning-starts", 1_000), ("sb3-envs", 2),
                           ("eval-per-map", 2), ("eval-max-steps", 500)):  # fmt: skip
         ap.add_argument(
             f"--{name}",

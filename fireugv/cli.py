@@ -16,6 +16,8 @@ EPILOG = """examples:
   fireugv maps generate --kind rooms --seed 7 --out my_rooms.yaml
   fireugv bench world --json out/bench_world.json
   fireugv bench env --baseline HEAD --out results/bench_env.md   env steps/s now vs the last commit
+  fireugv ablate --configs configs/paper.yaml configs/no_per.yaml --seeds 0 1 2 --out runs/ablate \
+      --parallel 2 --eval-maps maps/test     preset x seed grid, resumable; report.md/json
 """
 
 
@@ -142,6 +144,21 @@ def cmd_train(args) -> int:
     return 0
 
 
+def cmd_ablate(args) -> int:
+    from .ablate import failed, make_executor, run
+
+    executor = make_executor(args.executor, args.parallel, args.address)
+    report = run(args.configs, args.seeds, args.out, steps=args.steps, executor=executor,
+                 eval_maps=args.eval_maps, eval_episodes=args.eval_episodes, eval_seed=args.eval_seed)  # fmt: skip
+    print((Path(args.out) / "report.md").read_text())
+    print(f"wrote {args.out}/report.md, report.json")
+    bad = failed(report)
+    if bad:
+        print(f"failed: {', '.join(bad)} (rerun the same command to retry them; finished runs are "
+              "skipped)", file=sys.stderr)  # fmt: skip
+    return 1 if bad else 0
+
+
 def cmd_replay(args) -> int:
     from .record import replay
 
@@ -241,6 +258,38 @@ def build_parser() -> argparse.ArgumentParser:
         "--eval-every", type=int, help="env steps between evaluations on maps/val (0 = never)"
     )
     p.set_defaults(fn=cmd_train)
+
+    p = sub.add_parser(
+        "ablate",
+        help="train a grid of presets x seeds (parallel, resumable), evaluate it, report per variant",
+        description="Train every preset x seed into OUT/<preset stem>_s<seed>/. Rerunning the same "
+        "command skips finished runs, resumes unfinished ones from their last checkpoint and starts "
+        "over the ones killed before their first. Writes OUT/report.md and OUT/report.json.",
+    )
+    p.add_argument("--configs", nargs="+", required=True, metavar="YAML",
+                   help="run presets, one variant each (configs/paper.yaml configs/no_per.yaml ...)")  # fmt: skip
+    p.add_argument(
+        "--seeds", nargs="+", type=int, default=[0], metavar="S", help="run seeds (default: 0)"
+    )
+    p.add_argument("--out", default="runs/ablate", help="grid folder")
+    p.add_argument("--steps", type=int, metavar="N",
+                   help="env steps of every run (default: each preset's); part of a run's identity: "
+                   "a larger value resumes finished runs to it")  # fmt: skip
+    p.add_argument("--parallel", type=int, default=1, metavar="K",
+                   help="runs at once on this machine (default 1); each run has train.n_envs env "
+                   "workers and its learner, so K x (n_envs + 1) processes share the cores")  # fmt: skip
+    p.add_argument("--executor", choices=["local", "ray"], default="local",
+                   help="local processes (default) or Ray tasks (pip install 'fireugv[ray]'; each asks "
+                   "for n_envs + 1 CPUs; --parallel is then Ray's to decide)")  # fmt: skip
+    p.add_argument(
+        "--address", metavar="ADDR", help="Ray cluster address (default: a new local Ray)"
+    )
+    p.add_argument("--eval-maps", metavar="MAPS",
+                   help="also evaluate each run's best.pt (last.pt without one) on these maps")  # fmt: skip
+    p.add_argument("--eval-episodes", type=int, default=10, metavar="N")
+    p.add_argument("--eval-seed", type=int, default=0, metavar="S",
+                   help="episode i uses seed S + i, for every run")  # fmt: skip
+    p.set_defaults(fn=cmd_ablate)
 
     p = sub.add_parser("replay", help="open an episode recording (.rrd) in the Rerun viewer")
     p.add_argument("file", help=".rrd file written by --record")

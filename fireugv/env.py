@@ -122,7 +122,7 @@ class FireUGVEnv(gym.Env):
         self.occupancy.reset()
         self.heat.reset()
         self.metrics = {"map": self.world.spec.name, "fires": len(self.truth.fires.radius), "extinguished": 0,
-                        "collisions": 0, "reached_fire": False, "reached_step": None, "water_used": 0.0,
+                        "collisions": 0, "reached_fire": False, "reached_step": -1, "water_used": 0.0,
                         "pose_source": self.pose_est.label, "fusion": self.detector.mode}  # fmt: skip
         obs = self._sense()
         return obs, self._info({})

@@ -301,9 +301,13 @@ class Trainer:
                 if self._crossed(marks, "ckpt", t.checkpoint_every):
                     self.save_checkpoint()
                     t0, s0 = time.perf_counter(), self.step
+        except BaseException:
+            envs.close(terminate=True)  # a worker may hold a pending step: do not wait for it
+            raise
+        else:
+            envs.close()
         finally:
             bar.close()
-            envs.close()
             logs.close()
         self.save_checkpoint()
         if t.eval_every and not (self.out / "eval.csv").exists():

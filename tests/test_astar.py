@@ -66,3 +66,31 @@ def test_heads_for_a_far_fire_and_never_drives_into_a_wall_ahead():
         Action.TURN_LEFT,
         Action.TURN_RIGHT,
     )
+
+
+def test_blocked_front_turns_one_way_not_back_and_forth():
+    """At a wall's end the path bearing flips sides: the escape keeps one turn direction."""
+    pol = AStarPolicy()
+    b = belief(Pose2(0, 0, 0), fire=(5.0, 0.3), wall_ahead=True)
+    acts = [pol.act(None, b) for _ in range(6)]  # the pose does not change: always blocked
+    turns = [a for a in acts if a in (Action.TURN_LEFT, Action.TURN_RIGHT)]
+    assert len(turns) == 6 and len(set(turns)) == 1, acts
+
+
+def test_pushing_without_moving_leaves_a_felt_obstacle():
+    """Forward commands that do not move the robot: the spot ahead becomes an obstacle."""
+    pol = AStarPolicy()
+    b = belief(Pose2(0, 0, 0), fire=(5.0, 0.0))
+    assert pol.act(None, b) == Action.FORWARD
+    for _ in range(3):
+        pol.act(None, b)  # the pose stays: pushing against something the map misses
+    assert pol.bumps, "no felt obstacle recorded"
+    bx, by, _ = pol.bumps[0]
+    assert 0.25 < bx < 0.5 and abs(by) < 1e-6
+    assert pol._front_blocked(b)
+    blocked, _, spec = pol.planning_grid(b)
+    (r, c), _ = spec.world_to_cell(np.array([bx, by]))
+    assert blocked[r, c]
+    pol.t += pol.cfg.bump_memory + 1  # forgotten after a while (a cart moves on)
+    pol.planning_grid(b)
+    assert not pol.bumps

@@ -93,7 +93,7 @@ def test_bench_agent_runs_quick(tmp_path):
     res = bench_agent.run(parts=("learner", "train"), **quick)
     rows = res["learner"]["variants"]
     assert rows["compile"] == {"skipped": "--no-compile"}
-    for name in ("fp32 (default)", "bf16", "channels_last", "threads 2", "fused Adam*"):
+    for name in ("fp32 (default)", "bf16", "channels_last", "threads 2", "unfused Adam*"):
         assert rows[name]["updates_per_s"] > 0
         assert abs(rows[name]["loss_first"] - rows["fp32 (default)"]["loss_first"]) < 0.05
     assert res["learner"]["onednn_bf16"], "ONEDNN_VERBOSE listed the kernels of a bf16 update"

@@ -140,3 +140,27 @@ def test_options_select_ablations():
     assert info["fusion"] == "rgb_only" and info["pose_source"] == "ground-truth pose (oracle)"
     assert u.cfg.sim.smoke.level == 0.0 and u.cfg.sim.doors.behaviour == "open"
     env.close()
+
+
+def test_info_values_keep_their_type_so_vector_envs_can_stack_them(tmp_path):
+    """One sub-env reaches the fire, the other does not: every info field stacks (a None that
+    turns into an int broke AsyncVectorEnv's info arrays mid-training)."""
+    import yaml
+    from test_train import TINY_MAP
+
+    (tmp_path / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    make = lambda: gym.make("FireUGV-v0", maps=str(tmp_path / "tiny.yaml"), pose="ground_truth")  # noqa: E731
+    envs = gym.vector.SyncVectorEnv([make, make])
+    _, info0 = envs.reset(seed=[0, 1])
+    reached = False
+    for _ in range(12):
+        _, _, _, _, info = envs.step(np.array([Action.FORWARD, Action.TURN_LEFT]))
+        reached |= bool(info["reached_fire"][0])
+    assert reached and not info["reached_fire"][1]
+    assert info["reached_step"][0] > 0 and info["reached_step"][1] == -1
+    single = make().unwrapped
+    _, first = single.reset(seed=0)
+    _, _, _, _, later = single.step(0)
+    assert {k: type(v) for k, v in first.items() if k != "reward_terms"} == {
+        k: type(v) for k, v in later.items() if k != "reward_terms"}  # fmt: skip
+    envs.close()

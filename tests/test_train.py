@@ -169,3 +169,26 @@ def test_dqn_learns_the_tiny_task_better_than_random(tiny, tmp_path):
     dqn, rnd = res[str(out / "checkpoints" / "last.pt")], res["random"]
     assert dqn["return_mean"] > rnd["return_mean"] + 3.0, (dqn["return_mean"], rnd["return_mean"])
     assert dqn["nav_success"] >= 0.8 and rnd["nav_success"] <= 0.2  # it drives to the fire
+
+
+def test_an_error_while_workers_step_ends_the_run_instead_of_hanging(tiny, tmp_path, monkeypatch):
+    """An exception between step_async and step_wait (in the learner) used to leave close() waiting
+    for the pending step forever; now the workers are terminated and the error surfaces."""
+    import signal
+
+    import fireugv.agent.dqn as dqn
+
+    def broken(self, batch):
+        raise RuntimeError("learner broke")
+
+    monkeypatch.setattr(dqn.DQNLearner, "update", broken)
+    old = signal.signal(signal.SIGALRM, lambda *a: (_ for _ in ()).throw(TimeoutError("hung")))
+    signal.alarm(90)
+    try:
+        with pytest.raises(RuntimeError, match="learner broke"):
+            Trainer(
+                tiny_config(tiny, n_envs=2, learning_starts=16), tmp_path / "run", progress=False
+            ).run()
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)

@@ -35,7 +35,9 @@ class DQNLearner:
             self.net = QNetwork(n_actions, grid, cfg.hidden, cfg.dueling)
         self.target = copy.deepcopy(self.net).requires_grad_(False)
         # fused: one kernel for Adam's element-wise maths (its step was 42 % of an update unfused)
-        self.optim = torch.optim.Adam(self.net.parameters(), lr=cfg.lr, eps=cfg.adam_eps, fused=True)
+        self.optim = torch.optim.Adam(
+            self.net.parameters(), lr=cfg.lr, eps=cfg.adam_eps, fused=True
+        )
         fmt = torch.channels_last if self.speed.channels_last else torch.contiguous_format
         self._fmt = fmt
         self.net.to(memory_format=fmt)
