@@ -5,8 +5,9 @@ report every variant over its seeds.
     plan_run(run)                                 last.pt at its budget: skip; last.pt short of it:
                                                   resume; files but no checkpoint (killed before its
                                                   first one): clear and start over; nothing: start
-    executor.map(train_run, jobs)                 LocalExecutor(K) processes here, or RayExecutor tasks;
-                                                  results as they finish, a failure never stops the rest
+    executor.map(train_run, jobs)                 ``fireugv.executors``: LocalExecutor(K) processes here,
+                                                  or RayExecutor tasks; results as they finish, a
+                                                  failure never stops the rest
     executor.map(evaluate_run, ...)               with --eval-maps: each finished run's best.pt (last.pt
                                                   without one) on the same episodes and seeds
     ablate_report.build / write                   out/report.md + out/report.json
@@ -22,13 +23,13 @@ import shutil
 import sys
 import threading
 import time
-import traceback
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .config import RunConfig
 from .errors import ConfigError, FireUGVError
+from .executors import Failure, LocalExecutor
 
 log = logging.getLogger(__name__)
 
@@ -67,6 +68,8 @@ def grid(configs: Iterable[str | Path], seeds: Iterable[int], out: str | Path,
     from .train import load_run_config
 
     configs, seeds = [Path(c) for c in configs], list(seeds)
+    if steps is not None and steps < 1:
+        raise ConfigError(f"--steps: expected a positive integer, got {steps}")
     stems = [c.stem for c in configs]
     dup = sorted({s for s in stems if stems.count(s) > 1})
     if dup:
@@ -212,119 +215,6 @@ def cached_eval(job: EvalJob) -> dict | None:
     return res[was[0]] if same == (job.maps, job.episodes, job.seed, [policy.name]) else None
 
 
-# ---------------------------------------------------------------------- executors
-@dataclass(frozen=True)
-class Failure:
-    """A job that raised, or whose worker died: its error in one line and the traceback."""
-
-    error: str
-    traceback: str = ""
-
-
-def guarded(fn: Callable, job):
-    """``fn(job)``, or the ``Failure`` it raised (the other jobs go on)."""
-    try:
-        return fn(job)
-    except Exception as e:
-        msg = str(e) if isinstance(e, FireUGVError) else f"{type(e).__name__}: {e}"
-        return Failure(msg, traceback.format_exc())
-
-
-def _child(fn: Callable, job, conn) -> None:
-    conn.send(guarded(fn, job))
-    conn.close()
-
-
-class LocalExecutor:
-    """Jobs in up to ``parallel`` processes on this machine, a fresh (spawned) process per job."""
-
-    def __init__(self, parallel: int = 1):
-        if parallel < 1:
-            raise ConfigError(f"--parallel: expected >= 1, got {parallel}")
-        self.parallel = parallel
-
-    def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
-        """``(job, fn(job) or Failure)`` as each job finishes."""
-        import multiprocessing as mp
-        from multiprocessing.connection import wait
-
-        ctx = mp.get_context("spawn")
-        waiting, running = list(jobs), {}
-        try:
-            while waiting or running:
-                while waiting and len(running) < self.parallel:
-                    job = waiting.pop(0)
-                    reader, writer = ctx.Pipe(duplex=False)
-                    proc = ctx.Process(target=_child, args=(fn, job, writer))
-                    proc.start()
-                    writer.close()  # ours: the reader sees EOF when the worker dies
-                    running[reader] = (proc, job)
-                for reader in wait(list(running)):
-                    proc, job = running.pop(reader)
-                    try:
-                        value = reader.recv()
-                    except EOFError:  # killed, out of memory: it died without a word
-                        value = None
-                    reader.close()
-                    proc.join()
-                    yield (
-                        job,
-                        value or Failure(f"its worker process died (exit code {proc.exitcode})"),
-                    )
-        finally:
-            for proc, _ in running.values():
-                proc.terminate()
-                proc.join()
-
-
-def _import_ray():
-    try:
-        import ray
-    except ImportError as e:
-        raise FireUGVError(
-            "--executor ray: Ray is not installed; pip install 'fireugv[ray]'"
-        ) from e
-    return ray
-
-
-class RayExecutor:
-    """Jobs as Ray tasks on the cluster at ``address`` (None: the running ``ray.init``, or a new local
-    one), each asking for ``job.cpus`` CPUs. Every node must see the run folders at the same path."""
-
-    def __init__(self, address: str | None = None):
-        self.ray = _import_ray()
-        if not self.ray.is_initialized():
-            self.ray.init(address=address)
-
-    def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
-        """``(job, fn(job) or Failure)`` as each task finishes."""
-        ray = self.ray
-        task = ray.remote(guarded)
-        pending = {task.options(num_cpus=job.cpus).remote(fn, job): job for job in jobs}
-        try:
-            while pending:
-                [ref], _ = ray.wait(list(pending), num_returns=1)
-                job = pending.pop(ref)
-                try:
-                    value = ray.get(ref)
-                except Exception as e:  # the task's worker died
-                    value = Failure(f"{type(e).__name__}: {e}")
-                yield job, value
-        finally:
-            for ref in pending:
-                ray.cancel(ref, force=True)
-
-
-def make_executor(kind: str, parallel: int = 1, address: str | None = None):
-    if kind == "local":
-        if address:
-            raise ConfigError("--address: only with --executor ray")
-        return LocalExecutor(parallel)
-    if kind == "ray":
-        return RayExecutor(address)
-    raise ConfigError(f"--executor: expected local or ray, got {kind!r}")
-
-
 # ---------------------------------------------------------------------- progress
 def last_logged_step(csv_path: Path) -> int | None:
     """The step of the last complete row of a ``train.csv`` (its tail only), None before the first."""
@@ -446,17 +336,19 @@ def evaluate_grid(runs: list[Run], records: dict[str, dict], executor, maps: str
     """Evaluate each finished run's policy file on ``maps`` (episodes ``seed ..``, the same for every
     run) into ``out/eval/<run>/``; per run name the summary. Failures go into ``records``."""
     results, jobs = {}, []
-    for run in runs:
-        if records[run.name]["status"] != "finished":
-            continue
+    finished = [r for r in runs if records[r.name]["status"] == "finished"]
+    show = Progress("evaluations", len(finished), progress)
+    for run in finished:
         job = EvalJob(run.name, str(policy_file(run.out)), str(maps), episodes, seed,
                       str(out / "eval" / run.name))  # fmt: skip
         cached = cached_eval(job)
         if cached is not None:
             results[run.name] = cached
+            show.done(
+                f"{run.name}: {Path(job.policy).name} was evaluated on these episodes already"
+            )
         else:
             jobs.append(job)
-    show = Progress("evaluations", len(jobs), progress)
     try:
         for job, value in executor.map(evaluate_run, jobs):
             if isinstance(value, Failure):
@@ -479,6 +371,8 @@ def run(configs: Iterable[str | Path], seeds: Iterable[int], out: str | Path,
     from . import ablate_report
 
     out, configs, seeds = Path(out), [str(c) for c in configs], list(seeds)
+    if eval_maps and eval_episodes < 1:
+        raise ConfigError(f"--eval-episodes: expected a positive integer, got {eval_episodes}")
     runs = grid(configs, seeds, out, steps)
     executor = executor or LocalExecutor(1)
     out.mkdir(parents=True, exist_ok=True)

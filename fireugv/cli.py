@@ -145,7 +145,8 @@ def cmd_train(args) -> int:
 
 
 def cmd_ablate(args) -> int:
-    from .ablate import failed, make_executor, run
+    from .ablate import failed, run
+    from .executors import make_executor
 
     executor = make_executor(args.executor, args.parallel, args.address)
     report = run(args.configs, args.seeds, args.out, steps=args.steps, executor=executor,

@@ -12,12 +12,13 @@ import os
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import yaml
 from test_train import TINY_MAP, rows
 
-from fireugv import ablate, ablate_report
+from fireugv import ablate, ablate_report, executors
 from fireugv.agent.policy import load_checkpoint
 from fireugv.cli import main
 from fireugv.errors import ConfigError, FireUGVError
@@ -100,31 +101,40 @@ def test_a_failing_run_is_reported_and_the_others_finish(grid):
 
 
 def test_a_rerun_skips_finished_runs_and_resumes_unfinished_ones(grid, tiny_maps, tmp_path, capsys):
-    """``per`` is finished: untouched. ``uniform`` now has a budget of 100 (its last.pt is at 60,
-    as a killed run's would be): it resumes to 100, and only it is evaluated again."""
+    """``per`` is finished: untouched. ``uniform`` now has a budget of 80 (its last.pt is at 60, as
+    a killed run's would be): it resumes to 80."""
     out = tmp_path / "out"
     shutil.copytree(grid["out"], out)  # copies the files' mtimes
-    per_files = {p: p.stat().st_mtime_ns for p in (out / "per_s0").rglob("*") if p.is_file()}
-    per_eval = (out / "eval" / "per_s0" / "results.json").stat().st_mtime_ns
+    mtimes = lambda run: {p: p.stat().st_mtime_ns for p in (out / run).rglob("*") if p.is_file()}  # noqa: E731
+    per_files = mtimes("per_s0")
     configs = [
         grid["configs"][1],
-        preset(tmp_path, "uniform", tiny_maps, replay="uniform", steps=100),
+        preset(tmp_path, "uniform", tiny_maps, replay="uniform", steps=80),
     ]
-    argv = ["ablate", "--configs", *configs, "--seeds", "0", "--out", str(out),
-            "--eval-maps", str(tiny_maps), "--eval-episodes", "1"]  # fmt: skip
-    assert main(argv) == 0
+    assert main(["ablate", "--configs", *configs, "--seeds", "0", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "per_s0: finished already (60 of 60 steps), skipped" in text
-    assert "uniform_s0: resumed at step 60, training to 100 steps" in text
-    assert {
-        p: p.stat().st_mtime_ns for p in (out / "per_s0").rglob("*") if p.is_file()
-    } == per_files
-    assert (out / "eval" / "per_s0" / "results.json").stat().st_mtime_ns == per_eval  # reused
-    assert load_checkpoint(out / "uniform_s0" / "checkpoints" / "last.pt")["step"] == 100
-    assert [int(r["step"]) for r in rows(out / "uniform_s0" / "train.csv")] == [20, 40, 60, 80, 100]
+    assert "uniform_s0: resumed at step 60, training to 80 steps" in text
+    assert mtimes("per_s0") == per_files
+    assert load_checkpoint(out / "uniform_s0" / "checkpoints" / "last.pt")["step"] == 80
+    assert [int(r["step"]) for r in rows(out / "uniform_s0" / "train.csv")] == [20, 40, 60, 80]
     rep = json.loads((out / "report.json").read_text())
-    assert [r["step"] for r in rep["runs"]] == [60, 100]
-    assert [r["action"] for r in rep["runs"]] == ["skip", "resume"]
+    assert [(r["step"], r["action"]) for r in rep["runs"]] == [(60, "skip"), (80, "resume")]
+
+
+def test_an_evaluation_is_reused_until_its_policy_file_changes(grid, tiny_maps):
+    run = grid["out"] / "per_s0"
+    job = ablate.EvalJob("per_s0", str(run / "best.pt"), str(tiny_maps), 1, 0,
+                         str(grid["out"] / "eval" / "per_s0"))  # fmt: skip
+    assert ablate.cached_eval(job)["episodes"] == 1
+    assert ablate.cached_eval(dataclasses.replace(job, seed=5)) is None  # other episodes
+    before = os.stat(job.policy)
+    later = Path(job.out, "results.json").stat().st_mtime_ns + 10**9
+    os.utime(job.policy, ns=(later, later))  # best.pt written after its evaluation
+    try:
+        assert ablate.cached_eval(job) is None
+    finally:
+        os.utime(job.policy, ns=(before.st_atime_ns, before.st_mtime_ns))
 
 
 def test_ray_executor_runs_the_grid(tiny_maps, tmp_path):
@@ -133,7 +143,7 @@ def test_ray_executor_runs_the_grid(tiny_maps, tmp_path):
     try:
         out = tmp_path / "out"
         rep = ablate.run([preset(tmp_path, "tiny", tiny_maps, steps=40)], [0], out,
-                         executor=ablate.RayExecutor(), progress=False)  # fmt: skip
+                         executor=executors.RayExecutor(), progress=False)  # fmt: skip
     finally:
         ray.shutdown()
     assert rep["runs"][0]["status"] == "finished" and rep["runs"][0]["step"] == 40
@@ -182,21 +192,22 @@ def test_grid_names_folders_by_preset_and_seed_and_applies_steps(grid, tmp_path)
 
 
 def test_local_executor_reports_errors_and_dead_workers_and_goes_on():
-    res = dict(ablate.LocalExecutor(2).map(math.sqrt, [4.0, -1.0, 9.0]))
+    res = dict(executors.LocalExecutor(2).map(math.sqrt, [4.0, -1.0, 9.0]))
     assert res[4.0] == 2.0 and res[9.0] == 3.0
     assert (
-        isinstance(res[-1.0], ablate.Failure) and "ValueError: math domain error" in res[-1.0].error
+        isinstance(res[-1.0], executors.Failure)
+        and "ValueError: math domain error" in res[-1.0].error
     )
-    [(job, value)] = ablate.LocalExecutor(1).map(os._exit, [3])
-    assert isinstance(value, ablate.Failure) and "exit code 3" in value.error
+    [(job, value)] = executors.LocalExecutor(1).map(os._exit, [3])
+    assert isinstance(value, executors.Failure) and "exit code 3" in value.error
 
 
 def test_ray_missing_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
     with pytest.raises(FireUGVError, match=r"fireugv\[ray\]"):
-        ablate.make_executor("ray")
+        executors.make_executor("ray")
     with pytest.raises(ConfigError, match="--address"):
-        ablate.make_executor("local", address="auto")
+        executors.make_executor("local", address="auto")
 
 
 def test_last_logged_step_ignores_a_row_being_written(tmp_path):

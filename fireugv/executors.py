@@ -1,0 +1,132 @@
+"""Run jobs in parallel and get their results as they finish: ``executor.map(fn, jobs)`` yields
+``(job, fn(job))``, or ``(job, Failure)`` for a job that raised or whose worker died, so one failure
+never stops the others.
+
+``LocalExecutor(parallel)`` runs each job in a fresh spawned process on this machine (a job may start
+processes of its own: env workers, evaluation pools). ``RayExecutor(address)`` runs them as Ray tasks,
+each asking for ``job.cpus`` CPUs; Ray is the optional extra ``fireugv[ray]``, imported only here.
+``fn`` and the jobs must pickle (a module-level function, frozen dataclasses).
+"""
+
+from __future__ import annotations
+
+import traceback
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+
+from .errors import ConfigError, FireUGVError
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A job that raised, or whose worker died: its error in one line and the traceback."""
+
+    error: str
+    traceback: str = ""
+
+
+def guarded(fn: Callable, job):
+    """``fn(job)``, or the ``Failure`` it raised (the other jobs go on)."""
+    try:
+        return fn(job)
+    except Exception as e:
+        msg = str(e) if isinstance(e, FireUGVError) else f"{type(e).__name__}: {e}"
+        return Failure(msg, traceback.format_exc())
+
+
+_DIED = object()
+
+
+def _child(fn: Callable, job, conn) -> None:
+    conn.send(guarded(fn, job))
+    conn.close()
+
+
+class LocalExecutor:
+    """Jobs in up to ``parallel`` processes on this machine, a fresh (spawned) process per job."""
+
+    def __init__(self, parallel: int = 1):
+        if parallel < 1:
+            raise ConfigError(f"--parallel: expected >= 1, got {parallel}")
+        self.parallel = parallel
+
+    def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
+        """``(job, fn(job) or Failure)`` as each job finishes."""
+        import multiprocessing as mp
+        from multiprocessing.connection import wait
+
+        ctx = mp.get_context("spawn")
+        waiting, running = list(jobs), {}
+        try:
+            while waiting or running:
+                while waiting and len(running) < self.parallel:
+                    job = waiting.pop(0)
+                    reader, writer = ctx.Pipe(duplex=False)
+                    proc = ctx.Process(target=_child, args=(fn, job, writer))
+                    proc.start()
+                    writer.close()  # ours: the reader sees EOF when the worker dies
+                    running[reader] = (proc, job)
+                for reader in wait(list(running)):
+                    proc, job = running.pop(reader)
+                    try:
+                        value = reader.recv()
+                    except EOFError:  # killed, out of memory: it died without a word
+                        value = _DIED
+                    reader.close()
+                    proc.join()
+                    if value is _DIED:
+                        value = Failure(f"its worker process died (exit code {proc.exitcode})")
+                    yield job, value
+        finally:
+            for proc, _ in running.values():
+                proc.terminate()
+                proc.join()
+
+
+def _import_ray():
+    try:
+        import ray
+    except ImportError as e:
+        raise FireUGVError(
+            "--executor ray: Ray is not installed; pip install 'fireugv[ray]'"
+        ) from e
+    return ray
+
+
+class RayExecutor:
+    """Jobs as Ray tasks on the cluster at ``address`` (None: the running ``ray.init``, or a new local
+    one), each asking for ``job.cpus`` CPUs. Every node must see the run folders at the same path."""
+
+    def __init__(self, address: str | None = None):
+        self.ray = _import_ray()
+        if not self.ray.is_initialized():
+            self.ray.init(address=address)
+
+    def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
+        """``(job, fn(job) or Failure)`` as each task finishes."""
+        ray = self.ray
+        task = ray.remote(guarded)
+        pending = {task.options(num_cpus=job.cpus).remote(fn, job): job for job in jobs}
+        try:
+            while pending:
+                [ref], _ = ray.wait(list(pending), num_returns=1)
+                job = pending.pop(ref)
+                try:
+                    value = ray.get(ref)
+                except Exception as e:  # the task's worker died
+                    value = Failure(f"{type(e).__name__}: {e}")
+                yield job, value
+        finally:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+
+
+def make_executor(kind: str, parallel: int = 1, address: str | None = None):
+    """``local`` (``parallel`` processes) or ``ray`` (the cluster at ``address``)."""
+    if kind == "local":
+        if address:
+            raise ConfigError("--address: only with --executor ray")
+        return LocalExecutor(parallel)
+    if kind == "ray":
+        return RayExecutor(address)
+    raise ConfigError(f"--executor: expected local or ray, got {kind!r}")
