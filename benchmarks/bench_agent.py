@@ -297,55 +297,16 @@ def _run_config(steps: int, learning_starts: int, n_envs: int, replay: str, seed
     })  # fmt: skip
 
 
-class ReachedStepAsInt(gym.Wrapper):
-    """Benchmark-only workaround: ``info["reached_step"]`` -1 instead of None before the fire is
-    reached. Gymnasium's vector envs batch an info key with the first sub-env's type, so sub-env 0's
-    int beside sub-env 1's None raises ``TypeError`` inside ``AsyncVectorEnv.step_wait``, after the
-    results were read; the trainer's ``envs.close()`` then waits for them forever."""
-
-    def reset(self, **kwargs):
-        obs, info = self.env.reset(**kwargs)
-        return obs, self._fix(info)
-
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        return obs, reward, terminated, truncated, self._fix(info)
-
-    @staticmethod
-    def _fix(info: dict) -> dict:
-        return {**info, "reached_step": -1} if info.get("reached_step", 0) is None else info
-
-
-def make_envs_int_info(cfg: RunConfig, n: int):
-    """``fireugv.train.make_envs`` with every sub-env wrapped in ``ReachedStepAsInt``."""
-    from gymnasium.vector import AsyncVectorEnv, AutoresetMode, SyncVectorEnv
-
-    maps, env_cfg = cfg.train.maps, cfg.env
-
-    def make():
-        import fireugv  # noqa: F401  (registers FireUGV-v0 in a fresh worker)
-
-        return ReachedStepAsInt(gym.make("FireUGV-v0", maps=maps, config=env_cfg))
-
-    if n == 1:
-        return SyncVectorEnv([make], autoreset_mode=AutoresetMode.NEXT_STEP)
-    return AsyncVectorEnv([make] * n, context="spawn", autoreset_mode=AutoresetMode.NEXT_STEP)
-
-
 def train_speed(
     steps: int, learning_starts: int, n_envs: int, replay: str, seed: int, out: Path
 ) -> dict:
     """One short ``Trainer`` run; steps/s before and after ``learning_starts`` from train.csv."""
-    from fireugv import train
+    from fireugv.train import Trainer
 
     cfg = _run_config(steps, learning_starts, n_envs, replay, seed)
-    make_envs, train.make_envs = train.make_envs, make_envs_int_info  # see ReachedStepAsInt
-    try:
-        t0 = time.perf_counter()
-        train.Trainer(cfg, out, progress=False, command="bench_agent").run()
-        wall = time.perf_counter() - t0
-    finally:
-        train.make_envs = make_envs
+    t0 = time.perf_counter()
+    Trainer(cfg, out, progress=False, command="bench_agent").run()
+    wall = time.perf_counter() - t0
     with open(out / "train.csv") as fh:
         rows = [
             (int(r["step"]), float(r["steps_per_s"]), int(r["updates"])) for r in csv.DictReader(fh)

@@ -98,7 +98,6 @@ def test_bench_agent_runs_quick(tmp_path):
         assert abs(rows[name]["loss_first"] - rows["fp32 (default)"]["loss_first"]) < 0.05
     assert res["learner"]["onednn_bf16"], "ONEDNN_VERBOSE listed the kernels of a bf16 update"
     (run,) = res["train"]
-    assert bench_agent.ReachedStepAsInt._fix({"reached_step": None})["reached_step"] == -1
     assert run["steps"] >= quick["train_steps"] and run["updates"] > 0
     assert run["learning_steps_per_s"] > 0 and run["protocol_minutes"] > 0
     text = bench_agent.table(res)
