@@ -137,7 +137,7 @@ def cmd_train(args) -> int:
     cfg = load_run_config(args.config, overrides)
     res = Trainer(cfg, args.out, resume=args.resume).run()
     print(f"trained {res['step']} steps, {res['episodes']} episodes; best eval (extinguished, "
-          f"navigation) on {cfg.train.eval_maps}: {res['best']}")  # fmt: skip
+          f"navigation, return) on {cfg.train.eval_maps}: {res['best']}")  # fmt: skip
     print(
         f"wrote {args.out}/: config.yaml meta.json train.csv eval.csv best.pt checkpoints/ learning_curve.png"
     )

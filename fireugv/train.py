@@ -13,7 +13,7 @@ One loop, read in one sitting (after CleanRL's ``dqn_atari.py``)::
 
 The run folder holds ``config.yaml`` (the resolved config), ``meta.json`` (package version, git
 commit, command), ``train.csv``, ``eval.csv``, ``checkpoints/last.pt`` (+ ``replay_<step>.npz``),
-``best.pt`` (best periodic evaluation, a policy file for ``fireugv evaluate --policy``) and
+``best.pt`` (best periodic evaluation by extinguishing, then navigation success, then return; a policy file for ``fireugv evaluate --policy``) and
 ``learning_curve.png``. ``resume=True`` continues a killed run from ``last.pt``: the same step, the
 same epsilon/beta schedules, the same replay contents and RNG states.
 """
@@ -23,6 +23,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import math
 import os
 import subprocess
 import sys
@@ -170,7 +171,7 @@ class Trainer:
                                   n_step=c.dqn.n_step, gamma=c.dqn.gamma, seed=c.train.seed + 1)  # fmt: skip
         self.epsilon = ExponentialSchedule(c.dqn.eps_start, c.dqn.eps_end, c.dqn.eps_steps)
         self.rng = np.random.default_rng(c.train.seed + 2)
-        self.step, self.episodes, self.best, self.restarts = 0, 0, (-1.0, -1.0), 0
+        self.step, self.episodes, self.best, self.restarts = 0, 0, (-1.0, -1.0, -math.inf), 0
         self.recent = deque(maxlen=20)  # last episodes: (return, all out, reached, length)
 
     def _write_run_files(self) -> None:
@@ -337,7 +338,7 @@ class Trainer:
         log = _CsvLog(self.out / "eval.csv", resume=True)
         log.write(row)
         log.close()
-        score = (r["ext_success"], r["nav_success"])
+        score = (r["ext_success"], r["nav_success"], r["return_mean"])  # return breaks ties
         if score > tuple(self.best):
             self.best = score
             atomic_save(self._policy_dict() | {"eval": row}, self.out / "best.pt")
