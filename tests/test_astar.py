@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 
 from fireugv.agent.astar import AStarPolicy, astar
@@ -94,3 +95,29 @@ def test_pushing_without_moving_leaves_a_felt_obstacle():
     pol.t += pol.cfg.bump_memory + 1  # forgotten after a while (a cart moves on)
     pol.planning_grid(b)
     assert not pol.bumps
+
+
+def test_exploration_keeps_its_frontier_until_it_is_mapped():
+    """Two frontiers: once one is chosen it is kept while it is still a frontier (no zig-zag)."""
+    occ = np.full(SPEC.shape, 128, np.uint8)  # unknown everywhere ...
+    xs, ys = SPEC.cell_centers()
+    free = (np.abs(ys)[:, None] < 0.6) & (np.abs(xs)[None, :] < 3.0)  # ... but a known corridor
+    occ[free] = 0
+    pol = AStarPolicy()
+    b = Belief(occ, np.zeros(SPEC.shape, np.uint8), SPEC, Pose2(0.0, 0.0, 0.0))
+    pol.act(None, b)
+    first = pol.goal
+    assert first is not None
+    blocked, unknown, spec = pol.planning_grid(b)
+    frontier = (
+        ~blocked
+        & ~unknown
+        & cv2.dilate(unknown.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    )
+    kept = pol._committed_goal(b, frontier, spec)
+    assert kept is not None  # still next to unknown space: kept
+    assert math.dist(spec.cell_to_world(np.array(kept)), first) < 0.3
+    occ[:] = np.where(occ == 128, 0, occ)  # everything mapped: the frontier is gone
+    b2 = Belief(occ, b.heat, SPEC, b.pose)
+    blocked, unknown, spec = pol.planning_grid(b2)
+    assert pol._committed_goal(b2, np.zeros_like(blocked), spec) is None
