@@ -51,6 +51,7 @@ import numpy as np
 
 import fireugv
 from fireugv.config import DQNConfig, LearnerConfig, RunConfig, override
+from fireugv.train import git_commit
 
 ROOT = Path(__file__).resolve().parents[1]
 PROTOCOL_STEPS, PROTOCOL_LEARNING_STARTS = 300_000, 5_000
@@ -535,7 +536,7 @@ def run(parts: tuple = ("replay", "learner", "train", "sb3"), seed: int = 0, cap
         sb3_envs: int = 2, eval_per_map: int = 2, eval_max_steps: int = 500) -> dict:  # fmt: skip
     """Run the benchmark ``parts``; returns their numbers and the settings."""
     settings = {k: v for k, v in locals().items()}
-    res = {"settings": settings, "fireugv": fireugv.__version__, "commit": _commit(), "cpu": cpu_info(),
+    res = {"settings": settings, "fireugv": fireugv.__version__, "commit": git_commit(), "cpu": cpu_info(),
            "seconds": {}}  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp, _environ(TORCHINDUCTOR_CACHE_DIR=f"{tmp}/inductor"):
         jobs = {  # a fresh inductor cache: torch.compile's time is a cold start's
@@ -566,15 +567,6 @@ def _environ(**values: str):
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-
-
-def _commit() -> str | None:
-    try:
-        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=ROOT,
-                             capture_output=True, text=True)  # fmt: skip
-    except OSError:
-        return None
-    return out.stdout.strip() or None
 
 
 def _mib(n: float) -> str:

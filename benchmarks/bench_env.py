@@ -49,6 +49,7 @@ import numpy as np  # noqa: E402
 
 import fireugv  # noqa: E402
 from fireugv.config import EnvConfig  # noqa: E402
+from fireugv.train import git_commit  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CURRENT = "fireugv.env"
@@ -323,7 +324,7 @@ def run(
     return {
         "maps": _relative(maps), "steps": steps, "seed": seed, "repeats": repeats,
         "cores": 1 if pin else len(cores), "vector_cores": len(cores),
-        "fireugv": fireugv.__version__, "commit": _commit(), "baseline": base_commit,
+        "fireugv": fireugv.__version__, "commit": git_commit(), "baseline": base_commit,
         "cpu": platform.processor() or platform.machine(), "rows": rows, "profiles": profiles,
         "thermal_rgb": thermal,
         "camera": f"{cfg.sim.camera.width}x{cfg.sim.camera.height}",
@@ -335,16 +336,6 @@ def run(
 def _relative(path) -> str:
     path = Path(path).resolve()
     return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
-
-
-def _commit() -> str | None:
-    try:
-        out = subprocess.run(
-            ["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True, text=True
-        )
-    except OSError:
-        return None
-    return out.stdout.strip() or None
 
 
 def table(result: dict) -> str:

@@ -18,7 +18,6 @@ import json
 import math
 import os
 import platform
-import subprocess
 import time
 from pathlib import Path
 
@@ -35,6 +34,7 @@ from fireugv.mapping.odometry import ESTIMATORS
 from fireugv.sim.mapfile import load_map
 from fireugv.sim.sensors import Lidar2D, WheelOdometry
 from fireugv.sim.world import World
+from fireugv.train import git_commit
 
 ROOT = Path(__file__).resolve().parents[1]
 MODES = ("kiss_icp", "wheel_odometry", "ground_truth")
@@ -125,7 +125,7 @@ def run(
     }  # fmt: skip
     return {
         "maps": _relative(maps), "steps": steps, "seed": seed, "cores": 1 if pin else os.cpu_count(),
-        "fireugv": fireugv.__version__, "commit": _commit(),
+        "fireugv": fireugv.__version__, "commit": git_commit(),
         "cpu": platform.processor() or platform.machine(), "mapping": dataclasses.asdict(cfg),
         "lidar_beams": sim.lidar.beams, "per_map": per_map, "mean": mean,
     }  # fmt: skip
@@ -134,16 +134,6 @@ def run(
 def _relative(path) -> str:
     path = Path(path).resolve()
     return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
-
-
-def _commit() -> str | None:
-    try:
-        out = subprocess.run(
-            ["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True, text=True
-        )
-    except OSError:
-        return None
-    return out.stdout.strip() or None
 
 
 def table(result: dict) -> str:

@@ -44,8 +44,10 @@ RESUMABLE = {"train.steps", "train.log_every", "train.eval_every", "train.eval_e
 
 
 def git_commit() -> str:
+    """The source checkout's commit (``git describe --always --dirty``: -dirty marks local edits),
+    or "unknown" outside a checkout. Runs, reports and benchmarks all record it through here."""
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent,
+        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=Path(__file__).parent,
                              capture_output=True, text=True, timeout=5)  # fmt: skip
         return out.stdout.strip() or "unknown"
     except (OSError, subprocess.SubprocessError):
@@ -261,14 +263,14 @@ class Trainer:
                     actions = self.rng.integers(5, size=t.n_envs)
                 else:
                     actions = self.learner.act(grid, vel, eps, self.rng)
-                _step_async(envs, actions)
+                pending = _step_async(envs, actions)
                 for _ in range(int(due)):  # the learner trains while the workers step
                     batch = self.replay.sample(c.dqn.batch_size, self.step)
                     info = self.learner.update(batch)
                     self.replay.update_priorities(batch.indices, info["td_abs"])
                     stats.append((info["loss"], info["q"]))
                 due -= int(due)
-                next_obs, rew, term, trunc, infos = _step_wait(envs)
+                next_obs, rew, term, trunc, infos = _step_wait(envs, pending)
                 if not np.all(np.isfinite(rew)):
                     raise FloatingPointError(
                         f"env returned a non-finite reward {rew} at step {self.step}"
@@ -368,17 +370,16 @@ class Trainer:
                 "steps_per_s": sps}  # fmt: skip
 
 
-def _step_async(envs, actions) -> None:
+def _step_async(envs, actions):
+    """Start a vector step; returns what ``_step_wait`` needs (in-process envs step there)."""
     if hasattr(envs, "step_async"):
         envs.step_async(actions)
-    else:
-        envs._pending = actions
+        return None
+    return actions
 
 
-def _step_wait(envs):
-    if hasattr(envs, "step_wait"):
-        return envs.step_wait()
-    return envs.step(envs._pending)
+def _step_wait(envs, pending):
+    return envs.step(pending) if pending is not None else envs.step_wait()
 
 
 class _CsvLog:
