@@ -1,3 +1,4 @@
-# Ablation: uniform replay instead of prioritized (everything else as configs/paper.yaml).
+# Ablation: uniform replay instead of prioritized (everything else as configs/main.yaml).
+base: main.yaml
 replay:
   kind: uniform

@@ -121,7 +121,14 @@ def cmd_evaluate(args) -> int:
         cfg = load_checkpoint(ckpts[0])["run_config"].env
         cfg = dataclasses.replace(cfg, max_steps=args.max_steps)
         print(f"env config from {ckpts[0]} (fusion {cfg.perception.mode})")
-    cfg = with_options(cfg, fusion=args.fusion, pose=args.pose, smoke=args.smoke, doors=args.doors)
+    cfg = with_options(
+        cfg,
+        fusion=args.fusion,
+        pose=args.pose,
+        smoke=args.smoke,
+        doors=args.doors,
+        carts=args.carts,
+    )
     res = evaluate(policies, args.maps, args.episodes, args.seed, args.out, workers=args.workers,
                    record=args.record, config=cfg)  # fmt: skip
     print((Path(args.out) / "results.md").read_text())
@@ -240,6 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--doors", choices=["map", "random", "open", "closed"],
                    help="door behaviour (default: as the map says)")  # fmt: skip
+    p.add_argument("--carts", type=int, metavar="K",
+                   help="carts on each of the map's cart loops (default 1; 2-3 = more carts)")  # fmt: skip
     p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser(

@@ -69,6 +69,12 @@ class FireConfig:
     """[m] height of the flame body the cameras see"""
     min_spawn_distance: float = 2.0
     """[m] robot spawn must be at least this far from every fire's edge"""
+    spawn_near_fire: float = 0.0
+    """[-] chance that an episode starts near a fire instead of in a spawn zone: at a free cell whose
+    path length to a random fire's edge is in [min_spawn_distance, spawn_near_distance]. A training
+    curriculum (``train.spawn_near_fire`` sets it for the training envs only); 0 = the map's zones"""
+    spawn_near_distance: float = 5.0
+    """[m] farthest path length to the fire's edge of a near-fire spawn"""
 
 
 @dataclass(frozen=True)
@@ -109,6 +115,9 @@ class CartConfig:
     """[m] a cart waits rather than come closer than this to the robot"""
     speed_scale: float = 1.0
     """[-] multiplier on every cart's speed"""
+    per_loop: int = 1
+    """[-] carts on each of the map's cart loops, spaced evenly round it (the robustness test's "more
+    carts"); a cart waits behind the one ahead of it as it waits for the robot"""
 
 
 @dataclass(frozen=True)
@@ -403,16 +412,31 @@ def _coerce(current: Any, value: Any, where: str) -> Any:
     return value
 
 
-def load_config(path: str | Path, base: Any | None = None) -> Any:
-    """Read a YAML preset and apply it to ``base`` (default ``SimConfig()``)."""
+def load_config(path: str | Path, base: Any | None = None, _seen: tuple[Path, ...] = ()) -> Any:
+    """Read a YAML preset and apply it to ``base`` (default ``SimConfig()``).
+
+    A preset may name another one as ``base: other.yaml`` (relative to its own folder): that one is
+    applied first, then this one's fields on top.
+    """
     import yaml
 
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: file not found")
     with path.open() as fh:
-        data = yaml.safe_load(fh) or {}
-    return override(base if base is not None else SimConfig(), data, str(path))
+        try:
+            data = yaml.safe_load(fh) or {}
+        except yaml.YAMLError as e:
+            raise ConfigError(f"{path}: not valid YAML ({e})") from None
+    cfg = base if base is not None else SimConfig()
+    if isinstance(data, dict) and "base" in data:
+        parent = path.parent / str(data.pop("base"))
+        if parent.resolve() in _seen:
+            raise ConfigError(f"{path}: base {parent} includes itself")
+        if not parent.is_file():
+            raise ConfigError(f"{path}.base: {parent}: file not found")
+        cfg = load_config(parent, cfg, (*_seen, path.resolve()))
+    return override(cfg, data, str(path))
 
 
 def to_dict(cfg: Any) -> dict[str, Any]:
@@ -518,6 +542,12 @@ class TrainConfig:
     """map set the agent trains on"""
     eval_maps: str = "maps/val"
     """map set of the periodic evaluation (never maps/test)"""
+    spawn_near_fire: float = 0.0
+    """[-] curriculum: chance that a *training* episode starts within ``spawn_near_distance`` (path
+    length) of a fire instead of in a spawn zone (``sim.fire.spawn_near_fire`` of the training envs;
+    evaluation always uses the map's zones)"""
+    spawn_near_distance: float = 5.0
+    """[m] farthest path length to the fire's edge of a near-fire training spawn"""
     n_envs: int = 2
     """[-] env worker processes collecting in parallel with the learner"""
     learning_starts: int = 5_000

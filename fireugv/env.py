@@ -61,7 +61,9 @@ def map_paths(maps) -> list[Path]:
     return out
 
 
-def with_options(cfg: EnvConfig, fusion=None, pose=None, smoke=None, doors=None) -> EnvConfig:
+def with_options(
+    cfg: EnvConfig, fusion=None, pose=None, smoke=None, doors=None, carts=None
+) -> EnvConfig:
     """``cfg`` with the ablation options applied (None leaves a field as it is)."""
     r = dataclasses.replace
     if fusion is not None:
@@ -72,6 +74,8 @@ def with_options(cfg: EnvConfig, fusion=None, pose=None, smoke=None, doors=None)
         cfg = r(cfg, sim=r(cfg.sim, smoke=r(cfg.sim.smoke, level=float(smoke))))
     if doors is not None:
         cfg = r(cfg, sim=r(cfg.sim, doors=r(cfg.sim.doors, behaviour=doors)))
+    if carts is not None:
+        cfg = r(cfg, sim=r(cfg.sim, carts=r(cfg.sim.carts, per_loop=int(carts))))
     return cfg
 
 
@@ -79,8 +83,8 @@ class FireUGVEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, maps="maps/train", config: EnvConfig | None = None, render_mode: str | None = None,
-                 fusion=None, pose=None, smoke=None, doors=None):  # fmt: skip
-        self.cfg = with_options(config or EnvConfig(), fusion, pose, smoke, doors)
+                 fusion=None, pose=None, smoke=None, doors=None, carts=None):  # fmt: skip
+        self.cfg = with_options(config or EnvConfig(), fusion, pose, smoke, doors, carts)
         self.render_mode = render_mode
         c = self.cfg
         self.specs = [

@@ -91,15 +91,21 @@ class GeodesicDistance:
         for (fx, fy), field in zip(positions, self._solve(positions)):
             self._fields[(float(fx), float(fy))] = field
 
+    def field(self, fx: float, fy: float) -> np.ndarray:
+        """(H, W) [m] path length from each cell of ``self.spec`` to the fire at ``(fx, fy)``: the
+        cell's own path for free cells, rule 4's nearest free cell plus the way to it in clearance
+        bands, inf in blocked cells and where no path connects (rule 5's straight line is not used)."""
+        key = (float(fx), float(fy))
+        if key not in self._fields:
+            self._fields[key] = self._solve(np.array([key]))[0]
+        return self._fields[key]
+
     def distance(self, x: float, y: float, fx: float, fy: float) -> float:
         """[m] path length from ``(x, y)`` to the centre of the fire at ``(fx, fy)`` (world frame).
 
         A fire not given to ``reset`` gets its field computed on first use.
         """
-        key = (float(fx), float(fy))
-        field = self._fields.get(key)
-        if field is None:
-            field = self._fields[key] = self._solve(np.array([key]))[0]
+        field = self.field(fx, fy)
         g = self.spec
         col = min(max(math.floor((x - g.origin_x) / g.resolution), 0), g.width - 1)
         row = min(max(math.floor((y - g.origin_y) / g.resolution), 0), g.height - 1)

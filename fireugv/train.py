@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .config import RunConfig, from_dict, to_dict
+from .config import EnvConfig, RunConfig, from_dict, to_dict
 from .errors import ConfigError, FireUGVError
 
 # fields that may differ between a checkpoint's config and the one a run resumes with
@@ -82,7 +82,7 @@ def make_envs(cfg: RunConfig, n: int):
 
     import fireugv  # noqa: F401
 
-    maps, env_cfg = cfg.train.maps, cfg.env
+    maps, env_cfg = cfg.train.maps, training_env_config(cfg)
 
     def make():
         return gym.make("FireUGV-v0", maps=maps, config=env_cfg)
@@ -90,6 +90,20 @@ def make_envs(cfg: RunConfig, n: int):
     if n == 1:
         return SyncVectorEnv([make], autoreset_mode=AutoresetMode.NEXT_STEP)
     return AsyncVectorEnv([make] * n, context="spawn", autoreset_mode=AutoresetMode.NEXT_STEP)
+
+
+def training_env_config(cfg: RunConfig) -> EnvConfig:
+    """The env of the training episodes: ``cfg.env`` with the curriculum's near-fire spawns
+    (``train.spawn_near_fire``); evaluation and checkpoints keep ``cfg.env`` itself."""
+    t, r = cfg.train, dataclasses.replace
+    if t.spawn_near_fire == 0:
+        return cfg.env
+    fire = r(
+        cfg.env.sim.fire,
+        spawn_near_fire=t.spawn_near_fire,
+        spawn_near_distance=t.spawn_near_distance,
+    )
+    return r(cfg.env, sim=r(cfg.env.sim, fire=fire))
 
 
 class Trainer:

@@ -133,12 +133,19 @@ def test_truncation_at_the_step_limit():
 
 def test_options_select_ablations():
     env = gym.make(
-        "FireUGV-v0", maps=MAP, fusion="rgb_only", pose="ground_truth", smoke=0.0, doors="open"
+        "FireUGV-v0",
+        maps=MAP,
+        fusion="rgb_only",
+        pose="ground_truth",
+        smoke=0.0,
+        doors="open",
+        carts=2,
     )
     _, info = env.reset(seed=0)
     u = env.unwrapped
     assert info["fusion"] == "rgb_only" and info["pose_source"] == "ground-truth pose (oracle)"
     assert u.cfg.sim.smoke.level == 0.0 and u.cfg.sim.doors.behaviour == "open"
+    assert u.cfg.sim.carts.per_loop == 2 and len(u.world.carts) == 2 * len(u.world.spec.carts)
     env.close()
 
 

@@ -11,7 +11,7 @@ import yaml
 
 from fireugv.agent.policy import DQNPolicy, load_checkpoint
 from fireugv.config import RunConfig, override
-from fireugv.errors import FireUGVError
+from fireugv.errors import ConfigError, FireUGVError
 from fireugv.train import Trainer, config_diff, load_run_config
 
 TINY_MAP = {
@@ -141,12 +141,47 @@ def test_foreign_or_missing_checkpoints_get_clear_errors(tmp_path):
 def test_presets_override_only_what_they_name():
     paper = load_run_config("configs/paper.yaml")
     assert paper == RunConfig()  # the defaults are the paper's
-    assert config_diff(
-        paper.__dict__ and _d(paper), _d(load_run_config("configs/no_per.yaml"))
-    ) == ["replay.kind"]
-    assert config_diff(_d(paper), _d(load_run_config("configs/no_fusion.yaml"))) == [
-        "env.perception.mode"
-    ]
+    main = load_run_config("configs/main.yaml")  # base: paper.yaml and the documented deviations
+    assert config_diff(_d(paper), _d(main)) == ["dqn.n_step", "env.reward.gamma", "env.reward.shaping",
+                                                "train.spawn_near_distance", "train.spawn_near_fire"]  # fmt: skip
+    # the ablations are the main config less one part (base: main.yaml)
+    assert config_diff(_d(main), _d(load_run_config("configs/no_per.yaml"))) == ["replay.kind"]
+    for name in ("no_fusion", "lidar_only"):
+        assert config_diff(_d(main), _d(load_run_config(f"configs/{name}.yaml"))) == [
+            "env.perception.mode"
+        ]
+
+
+def test_preset_bases_chain_and_bad_ones_are_named(tmp_path):
+    (tmp_path / "a.yaml").write_text("dqn: {lr: 0.5}\ntrain: {steps: 7}\n")
+    (tmp_path / "b.yaml").write_text("base: a.yaml\ntrain: {steps: 9}\n")
+    cfg = load_run_config(tmp_path / "b.yaml")
+    assert (cfg.dqn.lr, cfg.train.steps) == (0.5, 9)  # the base's field, then this one's on top
+    (tmp_path / "loop.yaml").write_text("base: loop.yaml\n")
+    with pytest.raises(ConfigError, match="includes itself"):
+        load_run_config(tmp_path / "loop.yaml")
+    (tmp_path / "gone.yaml").write_text("base: nowhere.yaml\n")
+    with pytest.raises(ConfigError, match="gone.yaml.base: .*nowhere.yaml: file not found"):
+        load_run_config(tmp_path / "gone.yaml")
+    (tmp_path / "bad.yaml").write_text("dqn: [unclosed\n")
+    with pytest.raises(ConfigError, match="bad.yaml: not valid YAML"):
+        load_run_config(tmp_path / "bad.yaml")
+
+
+def test_the_spawn_curriculum_is_for_training_envs_only(tiny, tmp_path):
+    from fireugv.train import training_env_config
+
+    cfg = override(tiny_config(tiny, steps=300, checkpoint_every=300), {"train": {"spawn_near_fire": 0.5,
+                   "spawn_near_distance": 3.0}})  # fmt: skip
+    assert training_env_config(cfg).sim.fire.spawn_near_fire == 0.5
+    assert training_env_config(cfg).sim.fire.spawn_near_distance == 3.0
+    assert cfg.env.sim.fire.spawn_near_fire == 0.0  # what evaluation and checkpoints use
+    assert training_env_config(tiny_config(tiny, steps=300)) == tiny_config(tiny, steps=300).env
+    Trainer(cfg, tmp_path / "run").run()
+    env = load_checkpoint(tmp_path / "run" / "checkpoints" / "last.pt")["run_config"].env
+    assert (
+        env.sim.fire.spawn_near_fire == 0.0
+    )  # evaluating the checkpoint starts in the map's zones
 
 
 def _d(cfg):

@@ -297,3 +297,63 @@ def test_every_wall_box_is_solid_beyond_pybullets_compound_limit():
     hits = w.client.rayTestBatch(starts, ends)
     assert all(h[0] in w.wall_bodies for h in hits)
     w.close()
+
+
+def _with(cfg: SimConfig, **parts) -> SimConfig:
+    r = dataclasses.replace
+    return r(cfg, **{k: r(getattr(cfg, k), **v) for k, v in parts.items()})
+
+
+def test_near_fire_spawns_lie_within_the_path_length_asked_for():
+    """The curriculum's spawns: path length to a fire's edge in [min, near], every fire's edge at least
+    min away in a straight line, off door swings; a map's zones otherwise (p = 0 leaves them as they are)."""
+    from fireugv.geodesic import GeodesicDistance
+    from fireugv.sim.mapfile import load_map
+
+    base = SimConfig()
+    spec = load_map("maps/train/rooms_a.yaml", base.robot.radius)
+    zones = World(spec, _with(base, fire={"spawn_near_fire": 0.0}))
+    plain = World(spec)
+    near = World(spec, _with(base, fire={"spawn_near_fire": 1.0, "spawn_near_distance": 4.0}))
+    paths = GeodesicDistance(near.static_occupancy(), spec.grid, base.robot.radius)
+    mn, far_from_zone = base.fire.min_spawn_distance, 0
+    for seed in range(12):
+        z, p, t = zones.reset(seed=seed), plain.reset(seed=seed), near.reset(seed=seed)
+        assert z.robot_pose == p.robot_pose  # p = 0 changes nothing
+        x, y = t.robot_pose.x, t.robot_pose.y
+        f = t.fires
+        edge = np.hypot(*(f.position - [x, y]).T) - f.radius
+        assert edge.min() >= mn - 1e-6
+        path = min(paths.distance(x, y, *q) - r for q, r in zip(f.position, f.radius))
+        assert path <= 4.0 + 0.15, f"seed {seed}: {path:.2f} m along the path"
+        for d in near.doors:  # never in a door's swing
+            assert math.hypot(x - d.spec.cx, y - d.spec.cy) > d.spec.width * 0.5
+        far_from_zone += not any(
+            abs(x - s.cx) <= s.w / 2 and abs(y - s.cy) <= s.h / 2 for s in spec.spawn_zones
+        )
+    assert far_from_zone >= 10  # they are not the zones' spawns
+    for w in (zones, plain, near):
+        w.close()
+
+
+def test_more_carts_share_a_loop_evenly_and_never_close_up():
+    data = corridor(carts=[{"path": [[2.0, 0.8], [8.0, 0.8], [8.0, 2.2], [2.0, 2.2]], "size": [0.6, 0.4],
+                            "speed": 1.0}])  # fmt: skip
+    w = World(make_map(data), _with(SimConfig(), carts={"per_loop": 3}))
+    w.reset(seed=0)
+    w.set_fires(np.zeros((0, 2)), np.zeros(0), np.zeros(0))
+    assert len(w.carts) == 3
+    length = w.carts[0].loop_length
+    s = sorted(k.s for k in w.carts)
+    assert np.allclose(np.diff(s + [s[0] + length]), length / 3)
+    w.place_robot(Pose2(5.0, 1.2, 0.0))  # beside the lower leg: the lead cart waits there
+    least, waited = np.inf, set()
+    for _ in range(120):
+        w.step(Action.IDLE)
+        for i, k in enumerate(w.carts):
+            least = min(least, (k.ahead.s - k.s) % length)
+            if k.blocked:
+                waited.add(i)
+    assert len(waited) >= 2, "the robot held one cart up and the one behind it waited in turn"
+    assert least >= 0.6 + 0.5 - 1e-6
+    w.close()

@@ -14,6 +14,8 @@ from ..config import CartConfig, DoorConfig
 from .bodies import static_box, yaw_quat
 from .mapfile import CartSpec, DoorSpec
 
+CART_GAP = 0.5  # [m] a cart keeps at least this much free loop between itself and the cart ahead
+
 
 class Door:
     """A door leaf. ``open_frac`` 0 is closed (leaf across the gap), 1 fully open
@@ -112,20 +114,37 @@ class Cart:
             self.body, (x, y, self.cfg.height / 2), yaw_quat(yaw)
         )
 
-    def reset(self, rng: np.random.Generator, robot) -> None:
-        """Start at a random point of the loop that is clear of the robot."""
-        for _ in range(32):
-            self.s = float(rng.random() * self.loop_length)
+    ahead: Cart | None = None
+    """the next cart on the same loop (``CartConfig.per_loop`` > 1), which this one keeps behind"""
+
+    def reset(self, rng: np.random.Generator, robot, at: float | None = None) -> None:
+        """Start at a random point of the loop that is clear of the robot, or at arc length ``at``."""
+        if at is not None:
+            self.s = at % self.loop_length
             self._place(self.s)
-            if robot.clear_of(self.body, self.cfg.clearance + 0.5):
-                break
+        else:
+            for _ in range(32):
+                self.s = float(rng.random() * self.loop_length)
+                self._place(self.s)
+                if robot.clear_of(self.body, self.cfg.clearance + 0.5):
+                    break
         self.blocked = False
+
+    def _too_close_behind(self, s: float) -> bool:
+        """Arc length ``s`` leaves less than a cart's length and a gap to the cart ahead."""
+        if self.ahead is None:
+            return False
+        gap = (self.ahead.s - s) % self.loop_length
+        return gap < self.spec.length + CART_GAP
 
     def update(self, dt: float, robot) -> None:
         speed = self.spec.speed * self.cfg.speed_scale
         if speed <= 0:
             return
         new = (self.s + speed * dt) % self.loop_length
+        if self._too_close_behind(new):
+            self.blocked = True
+            return
         self._place(new)
         self.blocked = not robot.clear_of(self.body, self.cfg.clearance)
         if self.blocked:

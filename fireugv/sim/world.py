@@ -35,7 +35,10 @@ CEILING_RGBA = (0.85, 0.85, 0.83, 1.0)
 HEAT_RGBA = {"radiator": (0.92, 0.92, 0.90, 1.0), "machinery": (0.35, 0.42, 0.50, 1.0)}
 SMOKE_WALL_FRACTION = 0.5
 MAX_DRAWS = 200  # rejection-sampling tries for fire and spawn placement
-FIRE_GAP = 0.5  # [m] least distance between two fires' edges  # a smoke cell is solid when more than this share of it is wall
+FIRE_GAP = 0.5  # [m] least distance between two fires' edges
+NEAR_SPAWN_MARGIN = (
+    0.15  # [m] beyond the robot's radius: a near-fire spawn keeps this clear of obstacles
+)
 
 
 class World:
@@ -55,7 +58,11 @@ class World:
         self.kind_of: dict[int, str] = {}
         self._build_static()
         self.doors = [Door(c, d, self.cfg.doors) for d in spec.doors]
-        self.carts = [Cart(c, s, self.cfg.carts) for s in spec.carts]
+        n = max(1, self.cfg.carts.per_loop)
+        self.carts = [Cart(c, s, self.cfg.carts) for s in spec.carts for _ in range(n)]
+        for i, k in enumerate(self.carts):  # each cart keeps behind the next one on its loop
+            if n > 1:
+                k.ahead = self.carts[i - i % n + (i % n + 1) % n]
         self.robot = Robot(c, self.cfg.robot, self.cfg.physics)
         for d in self.doors:
             self.kind_of[d.body] = "door"
@@ -75,6 +82,7 @@ class World:
             self._set_temperature(body, t)
         self._root = np.random.SeedSequence(0)
         self._truth: GroundTruth | None = None
+        self._paths = None  # path lengths round the static building, for near-fire spawns
 
     # ---------------------------------------------------------------- building
     def _build_static(self) -> None:
@@ -174,11 +182,22 @@ class World:
         self.step_count, self.time_s = 0, 0.0
         self.water_used = 0.0
         self._place_fires(self.rng("fires"))
-        self.robot.place(self._spawn_pose(self.rng("spawn")))
+        near = self.cfg.fire.spawn_near_fire
+        pose = (
+            self._near_fire_pose(self.rng("spawn_near"))
+            if near > 0 and self.rng("curriculum").random() < near
+            else None
+        )
+        self.robot.place(pose or self._spawn_pose(self.rng("spawn")))
         for d in self.doors:
             d.reset(self._rng_doors)
-        for k in self.carts:
-            k.reset(self.rng("carts"), self.robot)
+        n, rng = max(1, self.cfg.carts.per_loop), self.rng("carts")
+        for i, k in enumerate(self.carts):  # copies on one loop follow the first, evenly spaced
+            k.reset(
+                rng,
+                self.robot,
+                None if i % n == 0 else self.carts[i - i % n].s + (i % n) * k.loop_length / n,
+            )
         self.smoke.reset()
         for _ in range(self.cfg.smoke.initial_steps):
             self._step_smoke()
@@ -252,6 +271,39 @@ class World:
             if z.yaw is not None and abs(x - z.cx) <= z.w / 2 and abs(y - z.cy) <= z.h / 2:
                 yaw = z.yaw
         return Pose2(float(x), float(y), yaw)
+
+    def _near_fire_pose(self, rng: np.random.Generator) -> Pose2 | None:
+        """The curriculum's spawn (``fire.spawn_near_fire``): a cell where the robot fits, off cart loops
+        and door swings, whose path length to a random fire's edge is within [min_spawn_distance,
+        spawn_near_distance] and at least min_spawn_distance in a straight line from every fire's
+        edge; heading uniform. None when no cell qualifies (the caller uses a spawn zone)."""
+        from ..geodesic import GeodesicDistance
+
+        f, c = self.fires, self.cfg.fire
+        if not len(f.radius):
+            return None
+        if self._paths is None:  # the static building's graph and the actors' cells, once per world
+            g = GeodesicDistance(
+                self.static_occupancy(), self.spec.grid, self.cfg.robot.radius + NEAR_SPAWN_MARGIN
+            )
+            xs, ys = g.spec.cell_centers()
+            rc, _ = self.spec.grid.world_to_cell(
+                np.stack(np.broadcast_arrays(xs[None, :], ys[:, None]), -1)
+            )
+            self._paths = g, self._actor_exclusion()[rc[..., 0], rc[..., 1]]
+        g, actors = self._paths
+        i = int(rng.integers(len(f.radius)))
+        path = g.field(*f.position[i]) - f.radius[i]
+        xs, ys = g.spec.cell_centers()
+        edge = np.min(np.hypot(xs[None, :, None] - f.position[:, 0], ys[:, None, None] - f.position[:, 1])
+                      - f.radius, axis=-1)  # fmt: skip
+        ok = g.free & ~actors & (path >= c.min_spawn_distance) & (path <= c.spawn_near_distance)
+        ok &= edge >= c.min_spawn_distance
+        cells = np.flatnonzero(ok)
+        if not len(cells):
+            return None
+        r, col = np.unravel_index(cells[int(rng.integers(len(cells)))], ok.shape)
+        return Pose2(float(xs[col]), float(ys[r]), float(rng.uniform(-math.pi, math.pi)))
 
     # ---------------------------------------------------------------- stepping
     def step(self, action: int) -> GroundTruth:

@@ -1,0 +1,20 @@
+# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and three changes, each found
+# by a measured failure of the paper's own (results/README.md, "Deviations from the paper"):
+# - geodesic progress at discount 1: the paper's straight-line "+1 when closer" is farmed by circling
+#   (results/short_100k), and at discount 0.99 a robot standing still earns 0.01 d per step
+#   (results/short_100k_geodesic);
+# - a spawn curriculum: half of the training episodes start 2-6 m (path length) from a fire, because
+#   from the maps' spawn zones fewer than 1 in 10 exploratory episodes ever reaches one; evaluation
+#   (maps/val while training, maps/test after) always starts in the maps' spawn zones;
+# - 3-step returns, so that the +5 of a fire put out reaches the approach faster.
+# fireugv train --config configs/main.yaml --out runs/main_s0 --seed 0
+base: paper.yaml
+dqn:
+  n_step: 3
+train:
+  spawn_near_fire: 0.5
+  spawn_near_distance: 6.0
+env:
+  reward:
+    shaping: geodesic
+    gamma: 1.0
