@@ -165,13 +165,13 @@ def markdown(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _json_safe(x):
+def json_safe(x):
     if isinstance(x, float) and math.isnan(x):
         return None
     if isinstance(x, dict):
-        return {str(k): _json_safe(v) for k, v in x.items()}
+        return {str(k): json_safe(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_json_safe(v) for v in x]
+        return [json_safe(v) for v in x]
     return x
 
 
@@ -180,5 +180,5 @@ def write(report: dict, out: str | Path) -> tuple[Path, Path]:
     out = Path(out)
     md, js = out / "report.md", out / "report.json"
     md.write_text(markdown(report))
-    js.write_text(json.dumps(_json_safe(report), indent=2))
+    js.write_text(json.dumps(json_safe(report), indent=2))
     return md, js

@@ -130,7 +130,7 @@ def cmd_evaluate(args) -> int:
         carts=args.carts,
     )
     res = evaluate(policies, args.maps, args.episodes, args.seed, args.out, workers=args.workers,
-                   record=args.record, config=cfg)  # fmt: skip
+                   record=True if args.record < 0 else args.record, config=cfg)  # fmt: skip
     print((Path(args.out) / "results.md").read_text())
     print(f"wrote {args.out}/results.json, results.md, metrics.png, trajectories_*.png")
     return 0 if res else 1
@@ -235,9 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/eval")
     p.add_argument("--workers", type=int, default=2, help="parallel worker processes")
     p.add_argument("--max-steps", type=int, default=500)
-    p.add_argument(
-        "--record", action="store_true", help="write one Rerun .rrd per episode into --out"
-    )
+    p.add_argument("--record", nargs="?", type=int, const=-1, default=0, metavar="K",
+                   help="write Rerun .rrd recordings into --out: of every episode, or with K of each "
+                        "policy's first K (fireugv replay FILE shows one)")  # fmt: skip
     p.add_argument("--fusion", choices=["fused", "thermal_only", "rgb_only", "none"],
                    help="detector mode (default: fused, or the checkpoint's)")  # fmt: skip
     p.add_argument("--pose", choices=["kiss_icp", "ground_truth", "wheel_odometry"],

@@ -150,8 +150,10 @@ def compare(a: list[dict], b: list[dict]) -> dict:
 
 
 def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Path, workers: int = 2,
-             record: bool = False, config: EnvConfig | None = None, progress: bool = True) -> dict:  # fmt: skip
-    """Run every policy on episodes ``seed .. seed + episodes - 1``; write results into ``out``."""
+             record: bool | int = False, config: EnvConfig | None = None, progress: bool = True) -> dict:  # fmt: skip
+    """Run every policy on episodes ``seed .. seed + episodes - 1``; write results into ``out``.
+
+    ``record``: True writes a Rerun recording of every episode, an int K of each policy's first K."""
     from tqdm import tqdm
 
     for p in policies:
@@ -160,7 +162,7 @@ def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Pat
     out.mkdir(parents=True, exist_ok=True)
     cfg = config or EnvConfig()
     jobs = [{"policy": p, "maps": str(maps), "seed": seed + i, "config": cfg,
-             "record": str(out / f"{Path(p).stem}_ep{i:03d}.rrd") if record else None}
+             "record": str(out / f"{Path(p).stem}_ep{i:03d}.rrd") if record is True or i < int(record) else None}
             for p in policies for i in range(episodes)]  # fmt: skip
     bar = tqdm(total=len(jobs), desc="episodes", unit="ep", disable=not progress)
     if workers > 1:

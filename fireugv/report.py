@@ -63,3 +63,46 @@ def learning_curve(run: str | Path, out: str | Path | None = None) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def seed_curves(runs: dict[str, list[str | Path]], out: str | Path, title: str = "") -> Path:
+    """Learning curves over seeds: per variant (name -> its run folders), the mean and the min-max band
+    of the training episode return (last 20 episodes) and of the periodic evaluation's extinguishing
+    and navigation success, against env steps, on the steps every seed logged. One PNG at ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8))
+    panels = (("train.csv", "ep_return", "training episode return (last 20)"),
+              ("eval.csv", "ext_success", "maps/val: extinguishing success"),
+              ("eval.csv", "nav_success", "maps/val: navigation success"))  # fmt: skip
+    for color, (name, folders) in enumerate(runs.items()):
+        for ax, (file, key, label) in zip(axes, panels):
+            series = [read_csv(Path(f) / file) for f in folders]
+            series = [s for s in series if s]
+            if not series:
+                continue
+            n = min(len(s) for s in series)  # the steps every seed has reached
+            steps = np.array([r["step"] for r in series[0][:n]])
+            y = np.array([[r[key] for r in s[:n]] for s in series])
+            ax.plot(steps, y.mean(0), "o-" if file == "eval.csv" else "-", ms=3, color=f"C{color}",
+                    label=f"{name} (mean of {len(series)} seed{'s' * (len(series) > 1)})")  # fmt: skip
+            if len(series) > 1:
+                ax.fill_between(steps, y.min(0), y.max(0), color=f"C{color}", alpha=0.2)
+            ax.set_title(label, fontsize=9)
+    for ax in axes:
+        ax.set_xlabel("env steps")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes[1:]:
+        ax.set_ylim(-0.02, 1.02)
+    fig.suptitle(title or "learning curves: mean and min-max over seeds", fontsize=10)
+    fig.tight_layout()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out

@@ -32,6 +32,14 @@ def test_evaluate_two_policies_writes_results_tables_plots_and_recordings(tmp_pa
     assert "| astar | 2 |" in capsys.readouterr().out
 
 
+def test_record_k_keeps_each_policys_first_k_episodes(tmp_path):
+    out = tmp_path / "eval"
+    rc = main(["evaluate", "--policy", "astar", "--vs", "random", "--maps", str(ROOT / "maps" / "train" / "rooms_a.yaml"),
+               "--episodes", "2", "--max-steps", "5", "--workers", "1", "--out", str(out), "--record", "1"])  # fmt: skip
+    assert rc == 0
+    assert sorted(p.name for p in out.glob("*.rrd")) == ["astar_ep000.rrd", "random_ep000.rrd"]
+
+
 def test_bad_policy_name_is_a_clear_error():
     with pytest.raises(FireUGVError, match="expected one of astar, random"):
         make_policy("greedy", 0)

@@ -1,0 +1,290 @@
+"""The paper's experiments on maps/test: the main result (Table 1), the ablations and robustness.
+
+    python experiments/main_result.py [--grid runs/main] [--ablations runs/ablations]
+                                      [--episodes 50] [--out results] [--unfinished]
+
+The runs come from ``fireugv ablate`` (see ``experiments/README.md`` for the commands):
+
+1. **Main result.** Every run of ``configs/main.yaml`` in ``--grid`` (``main_s<seed>/``) is evaluated
+   with its ``best.pt`` (kept by the periodic evaluation on maps/val, never maps/test) on maps/test,
+   episodes with seeds ``0 .. N-1`` (10 per map for N = 50), and the A* baseline on the same
+   episodes in the same env. ``dqn`` pools the episodes of every seed; each seed is reported too.
+   The paper's tests compare the pooled DQN episodes with A*'s: Welch's t-test on TTE (failures at
+   the 125 s limit) and chi-square on both success rates.
+2. **Ablations.** Every run in ``--ablations`` (``<variant>_s<seed>/``: no_per, no_fusion,
+   lidar_only) likewise, pooled per variant, with its change in TTE and success against ``dqn``.
+3. **Robustness.** The shipped policy (``models/fireugv_dqn.pt``, chosen on maps/val by
+   ``experiments/ship_policy.py``) and A* under heavy smoke (3x emission), doors opening and closing
+   at random, and three carts on every cart loop, on the same episodes.
+
+Every evaluation is kept under ``--out/main/<name>/`` (``fireugv evaluate``'s results.json, md and
+PNGs) with ``inputs.json`` (the policies' SHA-256, maps, episodes, seed, env config); a rerun reuses
+one whose inputs are unchanged. Writes ``--out/main.json`` (keys ``dqn``, ``astar``, one per ablation,
+``robustness``, ``tests``, ``meta``; each policy entry in ``results.json``'s form),
+``--out/main/tables.md`` and ``--out/main/learning_curves.png``. Only runs that reached their budget
+count unless ``--unfinished`` is given (then each is labelled with its steps).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import re
+import sys
+from pathlib import Path
+
+from fireugv.ablate_report import json_safe
+from fireugv.agent.policy import load_checkpoint
+from fireugv.config import to_dict
+from fireugv.env import with_options
+from fireugv.evaluate import compare, evaluate, summarize
+from fireugv.report import seed_curves
+
+SHIPPED = "models/fireugv_dqn.pt"
+ABLATIONS = {"no_per": "uniform replay (no PER)", "no_fusion": "RGB only (no thermal fusion)",
+             "lidar_only": "no camera cue (LiDAR-only hotspots)"}  # fmt: skip
+ROBUSTNESS = {  # name -> (env options, what it means)
+    "heavy_smoke": ({"smoke": 3.0}, "3x every map's smoke emission"),
+    "random_doors": ({"doors": "random"}, "every door opens and closes at random"),
+    "more_carts": (
+        {"carts": 3},
+        "3 carts on every cart loop of the map (ring, t_junction, warehouse)",
+    ),
+}
+PAPER = {  # the paper's numbers, as the issue quotes them
+    "dqn": {"nav_success": 0.92, "ext_success": 0.88, "collisions_per_episode": 0.14},
+    "astar": {"nav_success": 0.78, "ext_success": 0.65, "collisions_per_episode": 0.35},
+    "no_per": {"ext_success": 0.75, "tte": "+18 %"},
+    "no_fusion": {"nav_success": 0.80, "ext_success": 0.70},
+}
+TARGETS = {"ext_success": ">= 0.92", "nav_success": ">= 0.95", "collisions_per_episode": "<= 0.10",
+           "tte_vs_astar": "lower, p < 0.01"}  # fmt: skip
+
+
+# ---------------------------------------------------------------------- runs
+def runs_in(grid: Path, variant: str, unfinished: bool) -> dict[int, Path]:
+    """seed -> best.pt of the runs ``<grid>/<variant>_s<seed>/`` (finished ones unless ``unfinished``)."""
+    out = {}
+    for folder in sorted(grid.glob(f"{variant}_s*")):
+        m = re.fullmatch(rf"{re.escape(variant)}_s(\d+)", folder.name)
+        best, last = folder / "best.pt", folder / "checkpoints" / "last.pt"
+        if not best.is_file():  # a run without periodic evaluation: its final policy
+            best = last
+        if not m or not best.is_file() or not last.is_file():
+            continue
+        ck = load_checkpoint(last)
+        if ck["step"] < ck["run_config"].train.steps and not unfinished:
+            print(
+                f"skip {folder}: at {ck['step']} of {ck['run_config'].train.steps} steps (--unfinished)"
+            )
+            continue
+        out[int(m.group(1))] = best
+    return out
+
+
+def run_of(policy: Path) -> Path:
+    """The run folder of ``best.pt`` or ``checkpoints/last.pt``."""
+    return policy.parent.parent if policy.parent.name == "checkpoints" else policy.parent
+
+
+def trained_steps(policy: Path) -> int:
+    return int(load_checkpoint(run_of(policy) / "checkpoints" / "last.pt")["step"])
+
+
+# ---------------------------------------------------------------------- evaluations
+def _sha(path: str) -> str:
+    if not path.endswith(".pt"):
+        return path
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def cached_evaluate(
+    policies: list[str], maps: str, episodes: int, out: Path, cfg, workers: int
+) -> tuple[dict, dict]:
+    """``evaluate()`` into ``out`` unless it holds one of the same inputs; (results, episodes by policy)."""
+    inputs = {"policies": [_sha(p) for p in policies], "maps": maps, "episodes": episodes, "seed": 0,
+              "config": to_dict(cfg)}  # fmt: skip
+    inputs = json.loads(json.dumps(inputs))  # as it reads back (tuples as lists)
+    f_in, f_res, f_eps = out / "inputs.json", out / "results.json", out / "episodes.json"
+    same = (
+        f_in.is_file()
+        and f_res.is_file()
+        and f_eps.is_file()
+        and json.loads(f_in.read_text()) == inputs
+    )
+    if same:
+        results = json.loads(f_res.read_text())
+    else:
+        print(
+            f"evaluating {', '.join(policies)} on {maps} ({episodes} episodes) -> {out}", flush=True
+        )
+        results = evaluate(policies, maps, episodes, 0, out, workers=workers, config=cfg)
+        f_in.write_text(json.dumps(inputs, indent=1))
+    eps = json.loads(f_eps.read_text())
+    by = {
+        p: sorted((e for e in eps if e["policy"] == p), key=lambda e: e["seed"]) for p in policies
+    }
+    return results, by
+
+
+def pooled(episodes: list[dict]) -> dict:
+    s = summarize(episodes)
+    maps = sorted({e["map"] for e in episodes})
+    s["per_map"] = {m: summarize([e for e in episodes if e["map"] == m]) for m in maps}
+    return s
+
+
+def change(a: dict, base: dict) -> dict:
+    """``a`` against ``base``: TTE (failures at the limit) in %, success rates in points."""
+    return {"tte_with_failures_pct": 100 * (a["tte_with_failures_mean"] / base["tte_with_failures_mean"] - 1),
+            "nav_success_pts": 100 * (a["nav_success"] - base["nav_success"]),
+            "ext_success_pts": 100 * (a["ext_success"] - base["ext_success"])}  # fmt: skip
+
+
+# ---------------------------------------------------------------------- tables
+def _pct(r, k):
+    lo, hi = r[f"{k}_ci"]
+    return f"{100 * r[k]:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}]"
+
+
+def _num(r, k, ci):
+    lo, hi = r[ci]
+    return f"{r[k]:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def row(label: str, r: dict) -> str:
+    return (f"| {label} | {r['episodes']} | {_pct(r, 'nav_success')} | {_pct(r, 'ext_success')} | "
+            f"{_num(r, 'tte_mean', 'tte_mean_ci')} | {_num(r, 'tte_with_failures_mean', 'tte_with_failures_ci')} | "
+            f"{_num(r, 'collisions_per_episode', 'collisions_per_episode_ci')} |")  # fmt: skip
+
+
+HEAD = ("| policy | episodes | navigation success | extinguishing success | TTE s (successes) | "
+        "TTE s (failures at 125 s) | collisions / episode |\n|---|---:|---:|---:|---:|---:|---:|")  # fmt: skip
+
+
+def paper_row(label: str, p: dict) -> str:
+    f = lambda k: f"{100 * p[k]:.0f} %" if k in p else "—"  # noqa: E731
+    col = f"{p['collisions_per_episode']:.2f}" if "collisions_per_episode" in p else "—"
+    return f"| {label} | — | {f('nav_success')} | {f('ext_success')} | — | {p.get('tte', '—')} | {col} |"
+
+
+def tests_line(t: dict) -> str:
+    tt, nav, ext = t["tte_t_test"], t["nav_success_chi2"], t["ext_success_chi2"]
+    return (f"TTE Welch t = {tt['t']:.2f}, p = {tt['p']:.3g}; navigation chi-square = {nav['chi2']:.2f}, "
+            f"p = {nav['p']:.3g}; extinguishing chi-square = {ext['chi2']:.2f}, p = {ext['p']:.3g}")  # fmt: skip
+
+
+# ---------------------------------------------------------------------- main
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument(
+        "--grid", default="runs/main", help="fireugv ablate folder of configs/main.yaml"
+    )
+    ap.add_argument(
+        "--ablations", default="runs/ablations", help="fireugv ablate folder of the ablations"
+    )
+    ap.add_argument("--maps", default="maps/test")
+    ap.add_argument("--episodes", type=int, default=50)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default="results")
+    ap.add_argument("--unfinished", action="store_true", help="also runs short of their budget")
+    ap.add_argument(
+        "--shipped",
+        default=SHIPPED,
+        help="policy of the robustness tests (experiments/ship_policy.py)",
+    )
+    ap.add_argument("--skip-robustness", action="store_true")
+    args = ap.parse_args()
+    out, ev = Path(args.out), Path(args.out) / "main"
+    seeds = runs_in(Path(args.grid), "main", args.unfinished)
+    if not seeds:
+        print(
+            f"no runs of configs/main.yaml in {args.grid}: train them first (experiments/README.md)"
+        )
+        return 1
+    env = load_checkpoint(next(iter(seeds.values())))[
+        "run_config"
+    ].env  # the env every DQN trained in
+    report: dict = {"meta": {"maps": args.maps, "episodes": args.episodes, "seed": 0, "grid": args.grid,
+                             "paper": PAPER, "targets": TARGETS}}  # fmt: skip
+    per_seed, dqn_eps, astar_eps = {}, [], None
+    for seed, best in seeds.items():
+        pols = [str(best)] + (["astar"] if astar_eps is None else [])
+        _, by = cached_evaluate(
+            pols, args.maps, args.episodes, ev / f"main_s{seed}", env, args.workers
+        )
+        if astar_eps is None:
+            astar_eps = by["astar"]
+        dqn_eps += by[str(best)]
+        per_seed[seed] = summarize(by[str(best)]) | {"steps": trained_steps(best), "policy": str(best),
+                                                      "tests_vs_astar": compare(by[str(best)], astar_eps)}  # fmt: skip
+    report["dqn"] = pooled(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
+    report["astar"] = pooled(astar_eps)
+    report["tests"] = {"dqn_vs_astar": compare(dqn_eps, astar_eps)}
+    lines = [f"## Main result ({args.maps})", "", HEAD,
+             row(f"DQN+PER, {len(seeds)} seed{'s' * (len(seeds) > 1)} pooled", report["dqn"])]  # fmt: skip
+    for seed, r in per_seed.items():
+        lines.append(row(f"DQN+PER seed {seed} ({r['steps']:,} steps)", r))
+    lines += [row("A* baseline", report["astar"]), paper_row("paper: DQN+PER", PAPER["dqn"]),
+              paper_row("paper: heuristic baseline", PAPER["astar"]), "",
+              f"DQN (pooled) vs A*: {tests_line(report['tests']['dqn_vs_astar'])}.", ""]  # fmt: skip
+    for seed, r in per_seed.items():
+        lines.append(f"- seed {seed} vs A*: {tests_line(r['tests_vs_astar'])}")
+    # ---- ablations
+    curves = {"main (DQN+PER)": [run_of(b) for b in seeds.values()]}
+    abl_lines = []
+    for variant, what in ABLATIONS.items():
+        runs = runs_in(Path(args.ablations), variant, args.unfinished)
+        if not runs:
+            continue
+        eps, steps = [], []
+        for seed, best in runs.items():
+            _, by = cached_evaluate([str(best)], args.maps, args.episodes, ev / f"{variant}_s{seed}", load_checkpoint(best)["run_config"].env, args.workers)  # fmt: skip
+            eps += by[str(best)]
+            steps.append(trained_steps(best))
+        r = pooled(eps) | {"seeds": sorted(runs), "steps": steps, "what": what}
+        r["change_vs_dqn"] = change(r, report["dqn"])
+        r["tests_vs_dqn"] = compare(eps, dqn_eps)
+        report[variant] = r
+        curves[variant] = [run_of(b) for b in runs.values()]
+        c = r["change_vs_dqn"]
+        abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r)[:-1] +
+                         f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} |")  # fmt: skip
+    if abl_lines:
+        lines += ["", f"## Ablations ({args.maps})", "",
+                  HEAD.split("\n")[0] + " vs main: TTE / nav pts / ext pts |",
+                  HEAD.split("\n")[1] + "---:|", row("main: DQN+PER", report["dqn"]) + " — |", *abl_lines,
+                  paper_row("paper: without PER", PAPER["no_per"]) + " — |",
+                  paper_row("paper: without fusion", PAPER["no_fusion"]) + " — |"]  # fmt: skip
+    # ---- robustness
+    shipped = Path(args.shipped)
+    if shipped.is_file() and not args.skip_robustness:
+        report["robustness"] = {}
+        lines += ["", f"## Robustness ({args.maps}, shipped policy `{shipped}` vs A*)", "",
+                  "| condition | policy | episodes | navigation success | extinguishing success | TTE s (successes) | "
+                  "TTE s (failures at 125 s) | collisions / episode |", "|---|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
+        base_env = load_checkpoint(shipped)["run_config"].env
+        for name, (opts, what) in ROBUSTNESS.items():
+            cfg = with_options(base_env, **opts)
+            res, by = cached_evaluate([str(shipped), "astar"], args.maps, args.episodes, ev / f"robust_{name}", cfg, args.workers)  # fmt: skip
+            report["robustness"][name] = {"what": what, "dqn": res[str(shipped)], "astar": res["astar"],
+                                          "tests": res["tests"]}  # fmt: skip
+            for label, key in (("DQN", str(shipped)), ("A*", "astar")):
+                lines.append(row(f"{name} | {label}", res[key]))
+            lines.append(f"| | DQN vs A* | {tests_line(res['tests'])} | | | | | |")
+    ev.mkdir(parents=True, exist_ok=True)
+    seed_curves(
+        curves, ev / "learning_curves.png", "DQN on maps/train: mean and min-max over seeds"
+    )
+    lines += ["", "![learning curves](main/learning_curves.png)", "",
+              f"Command: `python {' '.join(sys.argv)}`"]  # fmt: skip
+    (ev / "tables.md").write_text("\n".join(lines) + "\n")
+    (out / "main.json").write_text(json.dumps(json_safe(report), indent=1))
+    print("\n".join(lines))
+    print(f"wrote {out / 'main.json'}, {ev / 'tables.md'}, {ev / 'learning_curves.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,99 @@
+"""The experiment scripts end to end on tiny runs: ship a policy chosen on a val set, then the main
+result, an ablation and the robustness conditions into main.json and tables.md."""
+
+from __future__ import annotations
+
+import json
+import runpy
+import sys
+
+import pytest
+import yaml
+from conftest import ROOT
+from test_ablate import preset
+from test_train import TINY_MAP
+
+from fireugv.agent.policy import DQNPolicy
+from fireugv.cli import main as cli
+
+
+def script(name: str, *args: str, monkeypatch) -> int:
+    monkeypatch.setattr(sys, "argv", [name, *args])
+    with pytest.raises(SystemExit) as e:
+        runpy.run_path(str(ROOT / "experiments" / name), run_name="__main__")
+    return e.value.code
+
+
+def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeypatch):
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    presets = tmp_path / "presets"
+    presets.mkdir()
+    main_preset = preset(presets, "main", maps, steps=60, eval_every=60, eval_episodes=1)
+    no_per = preset(presets, "no_per", maps, replay="uniform")
+    assert (
+        cli(
+            [
+                "ablate",
+                "--configs",
+                main_preset,
+                "--seeds",
+                "0",
+                "1",
+                "--out",
+                str(tmp_path / "grid"),
+            ]
+        )
+        == 0
+    )
+    assert cli(["ablate", "--configs", no_per, "--seeds", "0", "--out", str(tmp_path / "abl")]) == 0
+    models = tmp_path / "models"
+    # the shipped policy is never chosen on a test set
+    assert (
+        script(
+            "ship_policy.py",
+            "--grid",
+            str(tmp_path / "grid"),
+            "--maps",
+            "maps/test",
+            monkeypatch=monkeypatch,
+        )
+        == 2
+    )
+    assert script("ship_policy.py", "--grid", str(tmp_path / "grid"), "--maps", str(maps), "--episodes", "2",
+                  "--workers", "1", "--out", str(models), "--work", str(tmp_path / "sel"), monkeypatch=monkeypatch) == 0  # fmt: skip
+    shipped = models / "fireugv_dqn.pt"
+    assert DQNPolicy(shipped).config.train.seed in (0, 1)
+    assert yaml.safe_load((models / "fireugv_dqn.yaml").read_text())["train"]["steps"] == 60
+    text = (models / "README.md").read_text()
+    assert text.count("| `") == 4  # 2 seeds x (best.pt, final policy)
+
+    out = tmp_path / "results"
+    args = ["--grid", str(tmp_path / "grid"), "--ablations", str(tmp_path / "abl"), "--maps", str(maps),
+            "--episodes", "2", "--workers", "1", "--out", str(out), "--shipped", str(shipped)]  # fmt: skip
+    assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
+    res = json.loads((out / "main.json").read_text())
+    assert {"dqn", "astar", "no_per", "tests", "robustness", "meta"} <= set(res)
+    assert res["dqn"]["episodes"] == 4 and res["dqn"]["seeds"] == [0, 1]  # both seeds pooled
+    assert res["astar"]["episodes"] == 2 and res["no_per"]["episodes"] == 2
+    for key in (
+        "nav_success",
+        "ext_success",
+        "tte_mean",
+        "collisions_per_episode",
+        "nav_success_ci",
+    ):
+        assert key in res["dqn"] and key in res["astar"]  # evaluate's results.json form
+    assert {"tte_t_test", "nav_success_chi2", "ext_success_chi2"} <= set(
+        res["tests"]["dqn_vs_astar"]
+    )
+    assert set(res["robustness"]) == {"heavy_smoke", "random_doors", "more_carts"}
+    assert "tte_with_failures_pct" in res["no_per"]["change_vs_dqn"]
+    tables = (out / "main" / "tables.md").read_text()
+    assert "DQN+PER, 2 seeds pooled" in tables and "A* baseline" in tables and "no_per" in tables
+    assert (out / "main" / "learning_curves.png").stat().st_size > 1000
+    # a rerun reuses every evaluation whose inputs are unchanged
+    stamp = {p: p.stat().st_mtime_ns for p in (out / "main").glob("*/results.json")}
+    assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
+    assert {p: p.stat().st_mtime_ns for p in (out / "main").glob("*/results.json")} == stamp
