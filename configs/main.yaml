@@ -1,4 +1,4 @@
-# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and three changes, each found
+# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and four changes, each found
 # by a measured failure of the paper's own (results/README.md, "Deviations from the paper"):
 # - geodesic progress at discount 1: the paper's straight-line "+1 when closer" is farmed by circling
 #   (results/short_100k), and at discount 0.99 a robot standing still earns 0.01 d per step
@@ -6,6 +6,10 @@
 # - a spawn curriculum: half of the training episodes start 2-6 m (path length) from a fire, because
 #   from the maps' spawn zones fewer than 1 in 10 exploratory episodes ever reaches one; evaluation
 #   (maps/val while training, maps/test after) always starts in the maps' spawn zones;
+# - a search bonus of 0.2 per m^2 the LiDAR map sees for the first time: without it the greedy policy
+#   stands still (runs/main_noexplore: IDLE in 480-496 of 500 steps at 54k steps, even 2-6 m from a
+#   fire), because random driving costs -1 per collision and a step toward an unseen fire pays no
+#   more than one away from it; bounded by the building's area, it cannot be farmed;
 # - 3-step returns, so that the +5 of a fire put out reaches the approach faster.
 # fireugv train --config configs/main.yaml --out runs/main_s0 --seed 0
 base: paper.yaml
@@ -18,3 +22,4 @@ env:
   reward:
     shaping: geodesic
     gamma: 1.0
+    explore: 0.2

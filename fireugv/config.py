@@ -341,6 +341,9 @@ class RewardConfig:
     """[-] every step"""
     collision: float = -1.0
     """[-] per step with a collision"""
+    explore: float = 0.0
+    """[1/m^2] per m^2 the LiDAR map sees for the first time in the episode (a search bonus, bounded
+    by the building's area; 0 = the paper's reward)"""
     shaping: str = "paper"
     """``paper`` (+progress for getting closer, straight-line) or ``geodesic`` (potential-based:
     progress * (d_before - gamma * d_after) on path distances, which leaves the optimal policy unchanged)"""

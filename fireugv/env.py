@@ -135,7 +135,8 @@ class FireUGVEnv(gym.Env):
         before = self.truth
         self.truth = self.world.step(int(action))
         obs = self._sense()
-        total, terms = reward(before, self.truth, self.cfg.reward, self.distance)
+        new_area = self.occupancy.new_cells * self.occupancy.spec.resolution**2
+        total, terms = reward(before, self.truth, self.cfg.reward, self.distance, new_area)
         terminated, truncated = episode_end(self.truth, self.cfg.max_steps)
         self._record(self.truth)
         return obs, total, terminated, truncated, self._info(terms)

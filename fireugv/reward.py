@@ -1,7 +1,8 @@
 """Reward and episode end: pure functions of two ground-truth snapshots, returning named terms.
 
 Defaults are the paper's: +1 for a step that reduces the distance to the nearest burning fire, +5
-per fire extinguished, -0.1 per step, -1 per collision. ``shaping="geodesic"`` replaces the progress
+per fire extinguished, -0.1 per step, -1 per collision. ``explore`` adds a bonus per m^2 of the
+building the robot's map sees for the first time (0 by default). ``shaping="geodesic"`` replaces the progress
 term by potential-based shaping on path distances (Ng, Harada and Russell 1999), so walls do not
 reward pressing against them toward a fire in the next room.
 """
@@ -34,9 +35,15 @@ def nearest_fire_distance(truth: GroundTruth, distance: Callable | None = None) 
 
 
 def reward(
-    before: GroundTruth, after: GroundTruth, cfg: RewardConfig, distance: Callable | None = None
+    before: GroundTruth,
+    after: GroundTruth,
+    cfg: RewardConfig,
+    distance: Callable | None = None,
+    new_area: float = 0.0,
 ):
-    """(total, terms) for the step from ``before`` to ``after``; terms are named for logging."""
+    """(total, terms) for the step from ``before`` to ``after``; terms are named for logging.
+
+    ``new_area`` [m^2]: what the robot's map saw for the first time during the step (``explore``)."""
     d0 = nearest_fire_distance(before, distance)
     # progress is toward the fires that were burning before the step (one put out is not "farther")
     d1 = nearest_fire_distance(_burning_as(after, before), distance)
@@ -51,6 +58,8 @@ def reward(
         "step": cfg.step,
         "collision": cfg.collision * float(after.collided),
     }
+    if cfg.explore:
+        terms["explore"] = cfg.explore * float(new_area)
     return float(sum(terms.values())), terms
 
 

@@ -123,6 +123,34 @@ def test_reward_extinguish_and_termination(world):
     assert all(e == 0.0 and not t for e, (t, _) in got[:-1])
 
 
+def test_explore_pays_for_map_seen_for_the_first_time_only():
+    """The search bonus: new LiDAR-mapped area x the weight. Standing still earns next to nothing,
+    turning on the spot only fills the gaps between beams once, a new room pays its area."""
+    r = dataclasses.replace
+    cfg = r(
+        EnvConfig(),
+        reward=r(RewardConfig(), explore=0.2),
+        mapping=r(EnvConfig().mapping, pose="ground_truth"),
+    )
+    env = gym.make("FireUGV-v0", maps=str(ROOT / "maps" / "train" / "rooms_a.yaml"), config=cfg)
+    env.reset(seed=0)
+    u = env.unwrapped
+    pay = lambda a: env.step(a)[4]["reward_terms"]["explore"]  # noqa: E731
+    idle = [pay(Action.IDLE) for _ in range(10)]
+    assert sum(idle[5:]) < 0.2 * 0.5  # under 0.5 m^2 of range noise
+    turns = [pay(Action.TURN_LEFT) for _ in range(40)]
+    assert sum(turns[20:]) < 0.25 * sum(turns[:20])  # dries up: bounded, not a loop to farm
+    u.world.place_robot(Pose2(12.0, 6.5, 0.0))  # into the far room, never seen from the spawn
+    before = u.occupancy.seen.sum()
+    got = pay(Action.IDLE)
+    area = (u.occupancy.seen.sum() - before) * u.occupancy.spec.resolution**2
+    assert area > 5.0 and got == pytest.approx(0.2 * area)
+    assert pay(Action.IDLE) < 0.2 * 0.5  # and only once
+    env.close()
+    # the paper's reward has no such term
+    assert "explore" not in reward(u.truth, u.truth, RewardConfig(), new_area=3.0)[1]
+
+
 def test_truncation_at_the_step_limit():
     env = gym.make("FireUGV-v0", maps=MAP, config=EnvConfig(max_steps=5), pose="ground_truth")
     env.reset(seed=0)

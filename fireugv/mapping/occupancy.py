@@ -29,6 +29,7 @@ class OccupancyGrid:
     spec : the grid's ``GridSpec`` (map frame).
     log_odds : (H, W) float32, 0 where nothing was seen.
     seen : (H, W) bool, True where at least one beam passed or ended.
+    new_cells : int, how many cells the last ``update`` saw for the first time.
     """
 
     def __init__(self, cfg: MappingConfig):
@@ -44,6 +45,7 @@ class OccupancyGrid:
     def reset(self) -> None:
         self.log_odds = np.zeros(self.spec.shape, dtype=np.float32)
         self.seen = np.zeros(self.spec.shape, dtype=bool)
+        self.new_cells = 0  # cells the last scan saw for the first time
         self._u8 = np.full(self.spec.shape, UNKNOWN_U8, dtype=np.uint8)
 
     def update(self, scan: LidarScan, pose: Pose2) -> None:
@@ -73,6 +75,8 @@ class OccupancyGrid:
         lo[free] = lo_free
         lo[ends] = lo_ends  # a hit outweighs a pass
         seen = self.seen.reshape(-1)
+        fresh = np.concatenate([free[~seen[free]], ends[~seen[ends]]])
+        self.new_cells = len(np.unique(fresh)) if len(fresh) else 0
         seen[free] = True
         seen[ends] = True
         u8 = self._u8.reshape(-1)  # kept cell by cell: reading it every step costs nothing
