@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import signal
 import sys
 from pathlib import Path
 
@@ -155,6 +156,10 @@ def cmd_ablate(args) -> int:
     from .ablate import failed, run
     from .executors import make_executor
 
+    def stop(signum, frame):  # SIGTERM: clean up like Ctrl-C, the running jobs stopped first
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, stop)
     executor = make_executor(args.executor, args.parallel, args.address)
     report = run(args.configs, args.seeds, args.out, steps=args.steps, executor=executor,
                  eval_maps=args.eval_maps, eval_episodes=args.eval_episodes, eval_seed=args.eval_seed)  # fmt: skip

@@ -37,9 +37,32 @@ def guarded(fn: Callable, job):
 _DIED = object()
 
 
-def _child(fn: Callable, job, conn) -> None:
+def _child(fn: Callable, job, conn, parent: int) -> None:
+    _exit_with_parent(parent)
     conn.send(guarded(fn, job))
     conn.close()
+
+
+def _exit_with_parent(parent: int, poll_s: float = 2.0) -> None:
+    """Make SIGTERM a ``SystemExit`` (so a run's own clean-up, its env workers included, happens) and
+    send it to ourselves when the parent dies: a killed ``fireugv ablate`` leaves no run training on
+    behind it, writing into a folder the next grid may be using."""
+    import os
+    import signal
+    import threading
+    import time
+
+    def stop(signum, frame):
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, stop)
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    threading.Thread(target=watch, daemon=True, name="exit-with-parent").start()
 
 
 class LocalExecutor:
@@ -53,6 +76,7 @@ class LocalExecutor:
     def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
         """``(job, fn(job) or Failure)`` as each job finishes."""
         import multiprocessing as mp
+        import os
         from multiprocessing.connection import wait
 
         ctx = mp.get_context("spawn")
@@ -62,7 +86,7 @@ class LocalExecutor:
                 while waiting and len(running) < self.parallel:
                     job = waiting.pop(0)
                     reader, writer = ctx.Pipe(duplex=False)
-                    proc = ctx.Process(target=_child, args=(fn, job, writer))
+                    proc = ctx.Process(target=_child, args=(fn, job, writer, os.getpid()))
                     proc.start()
                     writer.close()  # ours: the reader sees EOF when the worker dies
                     running[reader] = (proc, job)

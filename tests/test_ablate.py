@@ -202,6 +202,32 @@ def test_local_executor_reports_errors_and_dead_workers_and_goes_on():
     assert isinstance(value, executors.Failure) and "exit code 3" in value.error
 
 
+def test_a_killed_grid_leaves_no_job_running_behind_it():
+    """SIGKILL of the ``fireugv ablate`` process: its job process notices and exits (else it trains on,
+    writing into a run folder the next grid resumes from)."""
+    import time
+
+    import psutil
+
+    code = "import time\nfrom fireugv.executors import LocalExecutor\nlist(LocalExecutor(1).map(time.sleep, [120]))"
+    parent = subprocess.Popen([sys.executable, "-c", code])
+    try:
+        for _ in range(600):  # the spawned job starts within seconds
+            jobs = [c for c in psutil.Process(parent.pid).children()
+                    if "spawn_main" in " ".join(c.cmdline())]  # fmt: skip
+            if jobs:
+                break
+            time.sleep(0.1)
+        assert jobs, "the job process never started"
+        parent.kill()
+        parent.wait()
+        gone, alive = psutil.wait_procs(jobs, timeout=30)
+        assert not alive, "the job outlived its grid"
+    finally:
+        if parent.poll() is None:
+            parent.kill()
+
+
 def test_ray_missing_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
     with pytest.raises(FireUGVError, match=r"fireugv\[ray\]"):
