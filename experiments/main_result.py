@@ -21,7 +21,8 @@ Every evaluation is kept under ``--out/main/<name>/`` (``fireugv evaluate``'s re
 PNGs) with ``inputs.json`` (the policies' SHA-256, maps, episodes, seed, env config); a rerun reuses
 one whose inputs are unchanged. Writes ``--out/main.json`` (keys ``dqn``, ``astar``, one per ablation,
 ``robustness``, ``tests``, ``meta``; each policy entry in ``results.json``'s form),
-``--out/main/tables.md`` and ``--out/main/learning_curves.png``. Only runs that reached their budget
+``--out/main/tables.md`` and ``--out/main/learning_curves.png``, and splices the tables into
+``--out/README.md`` (the report) between its ``main_result.py: tables`` markers. Only runs that reached their budget
 count unless ``--unfinished`` is given (then each is labelled with its steps).
 """
 
@@ -280,10 +281,24 @@ def main() -> int:
     lines += ["", "![learning curves](main/learning_curves.png)", "",
               f"Command: `python {' '.join(sys.argv)}`"]  # fmt: skip
     (ev / "tables.md").write_text("\n".join(lines) + "\n")
+    splice(out / "README.md", "\n".join(lines).replace("](main/", f"]({ev.name}/"))
     (out / "main.json").write_text(json.dumps(json_safe(report), indent=1))
     print("\n".join(lines))
     print(f"wrote {out / 'main.json'}, {ev / 'tables.md'}, {ev / 'learning_curves.png'}")
     return 0
+
+
+BEGIN, END = "<!-- main_result.py: tables begin -->", "<!-- main_result.py: tables end -->"
+
+
+def splice(report: Path, tables: str) -> None:
+    """Put ``tables`` between the markers of the hand-written report, so its numbers are the script's."""
+    if not report.is_file():
+        return
+    text = report.read_text()
+    if BEGIN in text and END in text:
+        head, rest = text.split(BEGIN, 1)
+        report.write_text(f"{head}{BEGIN}\n{tables}\n{END}{rest.split(END, 1)[1]}")
 
 
 if __name__ == "__main__":

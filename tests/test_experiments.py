@@ -70,6 +70,9 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     assert text.count("| `") == 4  # 2 seeds x (best.pt, final policy)
 
     out = tmp_path / "results"
+    out.mkdir()
+    (out / "README.md").write_text("# report\n<!-- main_result.py: tables begin -->\nold\n"
+                                   "<!-- main_result.py: tables end -->\nprose\n")  # fmt: skip
     args = ["--grid", str(tmp_path / "grid"), "--ablations", str(tmp_path / "abl"), "--maps", str(maps),
             "--episodes", "2", "--workers", "1", "--out", str(out), "--shipped", str(shipped)]  # fmt: skip
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
@@ -93,6 +96,8 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     tables = (out / "main" / "tables.md").read_text()
     assert "DQN+PER, 2 seeds pooled" in tables and "A* baseline" in tables and "no_per" in tables
     assert (out / "main" / "learning_curves.png").stat().st_size > 1000
+    report = (out / "README.md").read_text()
+    assert "old" not in report and "A* baseline" in report and report.endswith("prose\n")
     # a rerun reuses every evaluation whose inputs are unchanged
     stamp = {p: p.stat().st_mtime_ns for p in (out / "main").glob("*/results.json")}
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
