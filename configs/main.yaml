@@ -1,4 +1,4 @@
-# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and four changes, each found
+# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and five changes, each found
 # by a measured failure of the paper's own (results/README.md, "Deviations from the paper"):
 # - geodesic progress at discount 1: the paper's straight-line "+1 when closer" is farmed by circling
 #   (results/short_100k), and at discount 0.99 a robot standing still earns 0.01 d per step
@@ -10,6 +10,10 @@
 #   stands still (runs/main_noexplore: IDLE in 480-496 of 500 steps at 54k steps, even 2-6 m from a
 #   fire), because random driving costs -1 per collision and a step toward an unseen fire pays no
 #   more than one away from it; bounded by the building's area, it cannot be farmed;
+# - demonstrations: a quarter of the training episodes of the first 150k steps are driven by the A*
+#   baseline, stored in the replay like the agent's own (fireugv.agent.demo): with the three changes
+#   above but no demonstrations (runs/main_v1), navigation success on maps/val was still 0 at 100k
+#   steps while the greedy policy dithered between left and right turns;
 # - 3-step returns, so that the +5 of a fire put out reaches the approach faster.
 # fireugv train --config configs/main.yaml --out runs/main_s0 --seed 0
 base: paper.yaml
@@ -18,6 +22,8 @@ dqn:
 train:
   spawn_near_fire: 0.5
   spawn_near_distance: 6.0
+  demo_fraction: 0.25
+  demo_until: 150000
 env:
   reward:
     shaping: geodesic

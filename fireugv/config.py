@@ -551,6 +551,11 @@ class TrainConfig:
     evaluation always uses the map's zones)"""
     spawn_near_distance: float = 5.0
     """[m] farthest path length to the fire's edge of a near-fire training spawn"""
+    demo_fraction: float = 0.0
+    """[-] chance that a training episode is driven by the A* baseline, its transitions stored in the
+    replay like the agent's own (``fireugv.agent.demo``); 0 = none"""
+    demo_until: int = 0
+    """[env steps] demonstrations only before this step of the run (0 = the whole run)"""
     n_envs: int = 2
     """[-] env worker processes collecting in parallel with the learner"""
     learning_starts: int = 5_000

@@ -84,8 +84,15 @@ def make_envs(cfg: RunConfig, n: int):
 
     maps, env_cfg = cfg.train.maps, training_env_config(cfg)
 
+    t = cfg.train
+
     def make():
-        return gym.make("FireUGV-v0", maps=maps, config=env_cfg)
+        env = gym.make("FireUGV-v0", maps=maps, config=env_cfg)
+        if t.demo_fraction > 0:  # each worker's share of the run's demonstration window
+            from .agent.demo import ExpertDemos
+
+            env = ExpertDemos(env, t.demo_fraction, -(-t.demo_until // n) if t.demo_until else 0)
+        return env
 
     if n == 1:
         return SyncVectorEnv([make], autoreset_mode=AutoresetMode.NEXT_STEP)
@@ -188,6 +195,7 @@ class Trainer:
         self.epsilon = ExponentialSchedule(c.dqn.eps_start, c.dqn.eps_end, c.dqn.eps_steps)
         self.rng = np.random.default_rng(c.train.seed + 2)
         self.step, self.episodes, self.best, self.restarts = 0, 0, (-1.0, -1.0, -math.inf), 0
+        self.demo_episodes = 0  # of ``episodes``: driven by the A* baseline (train.demo_fraction)
         self.recent = deque(maxlen=20)  # last episodes: (return, all out, reached, length)
 
     def _write_run_files(self) -> None:
@@ -215,7 +223,8 @@ class Trainer:
         if self.cfg.train.save_replay:
             replay_file = f"replay_{self.step:09d}.npz"
             self.replay.save(self.ckpt_dir / replay_file)
-        d.update(learner=self.learner.state_dict(), episodes=self.episodes, best=list(self.best),
+        d.update(learner=self.learner.state_dict(), episodes=self.episodes, demo_episodes=self.demo_episodes,
+                 best=list(self.best),
                  restarts=self.restarts, recent=[list(x) for x in self.recent],
                  rng=self.rng.bit_generator.state, replay_file=replay_file)  # fmt: skip
         last = self.ckpt_dir / "last.pt"
@@ -236,6 +245,7 @@ class Trainer:
             tuple(ck["best"]),
         )
         self.restarts = int(ck["restarts"]) + 1
+        self.demo_episodes = int(ck.get("demo_episodes", 0))
         self.recent.extend(tuple(x) for x in ck["recent"])
         self.rng.bit_generator.state = ck["rng"]
         if ck["replay_file"]:
@@ -258,7 +268,7 @@ class Trainer:
         c, t = self.cfg, self.cfg.train
         envs = make_envs(c, t.n_envs)
         # a resumed run starts fresh episodes from seeds of its own (restarts), not the first ones
-        obs, _ = envs.reset(
+        obs, infos = envs.reset(
             seed=[t.seed * 1000 + self.restarts * t.n_envs + i for i in range(t.n_envs)]
         )
         prev_done = np.zeros(t.n_envs, bool)
@@ -277,6 +287,8 @@ class Trainer:
                     actions = self.rng.integers(5, size=t.n_envs)
                 else:
                     actions = self.learner.act(grid, vel, eps, self.rng)
+                if "expert_action" in infos:  # demonstration episodes: the A* baseline drives
+                    actions = np.where(infos["expert_action"] >= 0, infos["expert_action"], actions)
                 pending = _step_async(envs, actions)
                 for _ in range(int(due)):  # the learner trains while the workers step
                     batch = self.replay.sample(c.dqn.batch_size, self.step)
@@ -300,6 +312,10 @@ class Trainer:
                 done = (term | trunc) & valid
                 for i in np.flatnonzero(done):
                     self.episodes += 1
+                    if "demo" in infos and infos["demo"][i]:
+                        self.demo_episodes += 1
+                        ep_ret[i] = 0.0
+                        continue  # the training statistics are the agent's own episodes
                     self.recent.append((float(ep_ret[i]), bool(term[i]), bool(infos["reached_fire"][i]),
                                         int(infos["step"][i])))  # fmt: skip
                     ep_ret[i] = 0.0
@@ -376,12 +392,13 @@ class Trainer:
     def _log_row(self, eps: float, stats: list, sps: float) -> dict:
         rec = list(self.recent)
         mean = lambda i: float(np.mean([x[i] for x in rec])) if rec else float("nan")  # noqa: E731
+        demos = {"demo_episodes": self.demo_episodes} if self.cfg.train.demo_fraction else {}
         return {"step": self.step, "episodes": self.episodes, "ep_return": mean(0), "ext_rate": mean(1),
                 "nav_rate": mean(2), "ep_length": mean(3),
                 "loss": float(np.mean([s[0] for s in stats])) if stats else float("nan"),
                 "q_mean": float(np.mean([s[1] for s in stats])) if stats else float("nan"),
                 "epsilon": eps, "beta": self.replay.beta(self.step), "updates": self.learner.updates,
-                "steps_per_s": sps}  # fmt: skip
+                "steps_per_s": sps} | demos  # fmt: skip
 
 
 def _step_async(envs, actions):

@@ -143,7 +143,8 @@ def test_presets_override_only_what_they_name():
     assert paper == RunConfig()  # the defaults are the paper's
     main = load_run_config("configs/main.yaml")  # base: paper.yaml and the documented deviations
     assert config_diff(_d(paper), _d(main)) == ["dqn.n_step", "env.reward.explore", "env.reward.gamma", "env.reward.shaping",
-                                                "train.spawn_near_distance", "train.spawn_near_fire"]  # fmt: skip
+                                                "train.demo_fraction", "train.demo_until", "train.spawn_near_distance",
+                                                "train.spawn_near_fire"]  # fmt: skip
     # the ablations are the main config less one part (base: main.yaml)
     assert config_diff(_d(main), _d(load_run_config("configs/no_per.yaml"))) == ["replay.kind"]
     for name in ("no_fusion", "lidar_only"):
@@ -227,3 +228,62 @@ def test_an_error_while_workers_step_ends_the_run_instead_of_hanging(tiny, tmp_p
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, old)
+
+
+def test_demonstrations_are_the_a_star_baselines_actions(tiny):
+    """ExpertDemos: the A* action for the observation just returned, in a demonstration episode only."""
+    import gymnasium as gym
+
+    from fireugv.agent.astar import AStarPolicy
+    from fireugv.agent.demo import ExpertDemos
+
+    cfg = tiny_config(tiny).env
+    demo = ExpertDemos(gym.make("FireUGV-v0", maps=tiny, config=cfg), fraction=1.0)
+    plain = gym.make("FireUGV-v0", maps=tiny, config=cfg)
+    expert = AStarPolicy()
+    obs, info = demo.reset(seed=3)
+    obs2, _ = plain.reset(seed=3)
+    expert.reset()
+    for _ in range(12):
+        a = info["expert_action"]
+        assert info["demo"] and a == expert.act(obs2, plain.unwrapped.belief())
+        obs, _, term, trunc, info = demo.step(a)
+        obs2, *_ = plain.step(a)
+        assert np.array_equal(
+            obs["occupancy"], obs2["occupancy"]
+        )  # the wrapper changes nothing else
+        if term or trunc:
+            break
+    none = ExpertDemos(gym.make("FireUGV-v0", maps=tiny, config=cfg), fraction=0.0)
+    _, info = none.reset(seed=3)
+    assert info["expert_action"] == -1 and not info["demo"]
+    for env in (demo, plain, none):
+        env.close()
+
+
+def test_a_run_with_demonstrations_stores_the_experts_driving(tiny, tmp_path):
+    cfg = override(
+        tiny_config(tiny, steps=150, checkpoint_every=150), {"train": {"demo_fraction": 1.0}}
+    )
+    tr = Trainer(cfg, tmp_path / "run")
+    tr.run()
+    ck = load_checkpoint(tmp_path / "run" / "checkpoints" / "last.pt")
+    assert ck["demo_episodes"] == ck["episodes"] >= 4  # every 30-step episode was a demonstration
+    assert int(rows(tmp_path / "run" / "train.csv")[-1]["demo_episodes"]) >= 4
+    acts = tr.replay.stored_actions()
+    # the first episode (seed 0) as the A* baseline drives it on its own
+    import gymnasium as gym
+
+    from fireugv.agent.astar import AStarPolicy
+
+    env, expert, own = gym.make("FireUGV-v0", maps=tiny, config=cfg.env), AStarPolicy(), []
+    obs, _ = env.reset(seed=0)
+    expert.reset()
+    for _ in range(cfg.env.max_steps):
+        own.append(expert.act(obs, env.unwrapped.belief()))
+        obs, _, term, trunc, _ = env.step(own[-1])
+        if term or trunc:
+            break
+    env.close()
+    assert acts[: len(own)].tolist() == own
+    assert np.mean(acts == 0) > 0.3 and np.mean(acts == 4) > 0.05  # it drives and sprays

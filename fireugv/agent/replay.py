@@ -320,6 +320,10 @@ class _Storage:
         """Number of sampleable transitions."""
         return int(self._ready.sum())
 
+    def stored_actions(self) -> np.ndarray:
+        """(len,) the actions of the sampleable transitions (in storage order)."""
+        return self._action[self._ready]
+
     def nbytes(self) -> int:
         """Bytes held by the buffer's arrays."""
         arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
