@@ -8,7 +8,7 @@ The runs come from ``fireugv ablate`` (see ``experiments/README.md`` for the com
 1. **Main result.** Every run of ``configs/main.yaml`` in ``--grid`` (``main_s<seed>/``) is evaluated
    with its ``best.pt`` (kept by the periodic evaluation on maps/val, never maps/test) on maps/test,
    episodes with seeds ``0 .. N-1`` (10 per map for N = 50), and the A* baseline on the same
-   episodes in the same env. ``dqn`` pools the episodes of every seed; each seed is reported too.
+   episodes in the same env (``--astar-only`` evaluates the baseline alone, before any run ends). ``dqn`` pools the episodes of every seed; each seed is reported too.
    The paper's tests compare the pooled DQN episodes with A*'s: Welch's t-test on TTE (failures at
    the 125 s limit) and chi-square on both success rates.
 2. **Ablations.** Every run in ``--ablations`` (``<variant>_s<seed>/``: no_per, no_fusion,
@@ -196,8 +196,34 @@ def main() -> int:
         help="policy of the robustness tests (experiments/ship_policy.py)",
     )
     ap.add_argument("--skip-robustness", action="store_true")
+    ap.add_argument(
+        "--astar-only",
+        action="store_true",
+        help="only the A* baseline in every condition, in --config's env (no runs needed)",
+    )
+    ap.add_argument("--config", default="configs/main.yaml", help="the env of --astar-only")
     args = ap.parse_args()
     out, ev = Path(args.out), Path(args.out) / "main"
+    conditions = {"map_default": {}, **{k: v[0] for k, v in ROBUSTNESS.items()}}
+
+    def astar(name: str, env) -> list[dict]:  # A* in each condition, once (its own cached folder)
+        cfg = with_options(env, **conditions[name])
+        return cached_evaluate(
+            ["astar"], args.maps, args.episodes, ev / f"astar_{name}", cfg, args.workers
+        )[1]["astar"]
+
+    if (
+        args.astar_only
+    ):  # the baseline alone, in the env configs/main.yaml trains in (before any run ends)
+        from fireugv.train import load_run_config
+
+        env = load_run_config(args.config).env
+        for name in conditions:
+            r = summarize(astar(name, env))
+            print(
+                f"A* {name}: navigation {r['nav_success']:.2f}, extinguishing {r['ext_success']:.2f}"
+            )
+        return 0
     seeds = runs_in(Path(args.grid), "main", args.unfinished)
     if not seeds:
         print(
@@ -209,14 +235,12 @@ def main() -> int:
     ].env  # the env every DQN trained in
     report: dict = {"meta": {"maps": args.maps, "episodes": args.episodes, "seed": 0, "grid": args.grid,
                              "paper": PAPER, "targets": TARGETS}}  # fmt: skip
-    per_seed, dqn_eps, astar_eps = {}, [], None
+    astar_eps = astar("map_default", env)
+    per_seed, dqn_eps = {}, []
     for seed, best in seeds.items():
-        pols = [str(best)] + (["astar"] if astar_eps is None else [])
         _, by = cached_evaluate(
-            pols, args.maps, args.episodes, ev / f"main_s{seed}", env, args.workers
+            [str(best)], args.maps, args.episodes, ev / f"main_s{seed}", env, args.workers
         )
-        if astar_eps is None:
-            astar_eps = by["astar"]
         dqn_eps += by[str(best)]
         per_seed[seed] = summarize(by[str(best)]) | {"steps": trained_steps(best), "policy": str(best),
                                                       "tests_vs_astar": compare(by[str(best)], astar_eps)}  # fmt: skip
@@ -268,10 +292,11 @@ def main() -> int:
         base_env = load_checkpoint(shipped)["run_config"].env
         for name, (opts, what) in ROBUSTNESS.items():
             cfg = with_options(base_env, **opts)
-            res, by = cached_evaluate([str(shipped), "astar"], args.maps, args.episodes, ev / f"robust_{name}", cfg, args.workers)  # fmt: skip
-            report["robustness"][name] = {"what": what, "dqn": res[str(shipped)], "astar": res["astar"],
-                                          "tests": res["tests"]}  # fmt: skip
-            for label, key in (("DQN", str(shipped)), ("A*", "astar")):
+            _, by = cached_evaluate([str(shipped)], args.maps, args.episodes, ev / f"robust_{name}", cfg, args.workers)  # fmt: skip
+            d, a = by[str(shipped)], astar(name, base_env)
+            res = {"what": what, "dqn": pooled(d), "astar": pooled(a), "tests": compare(d, a)}
+            report["robustness"][name] = res
+            for label, key in (("DQN", "dqn"), ("A*", "astar")):
                 lines.append(row(f"{name} | {label}", res[key]))
             lines.append(f"| | DQN vs A* | {tests_line(res['tests'])} | | | | | |")
     ev.mkdir(parents=True, exist_ok=True)

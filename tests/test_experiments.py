@@ -75,7 +75,21 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
                                    "<!-- main_result.py: tables end -->\nprose\n")  # fmt: skip
     args = ["--grid", str(tmp_path / "grid"), "--ablations", str(tmp_path / "abl"), "--maps", str(maps),
             "--episodes", "2", "--workers", "1", "--out", str(out), "--shipped", str(shipped)]  # fmt: skip
+    # the baseline alone first (before the runs end), in the env of the runs' preset: reused after
+    assert (
+        script(
+            "main_result.py",
+            *args,
+            "--astar-only",
+            "--config",
+            main_preset,
+            monkeypatch=monkeypatch,
+        )
+        == 0
+    )
+    early = (out / "main" / "astar_map_default" / "results.json").stat().st_mtime_ns
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
+    assert (out / "main" / "astar_map_default" / "results.json").stat().st_mtime_ns == early
     res = json.loads((out / "main.json").read_text())
     assert {"dqn", "astar", "no_per", "tests", "robustness", "meta"} <= set(res)
     assert res["dqn"]["episodes"] == 4 and res["dqn"]["seeds"] == [0, 1]  # both seeds pooled
