@@ -10,7 +10,7 @@ PKG = Path(__file__).resolve().parents[1] / "fireugv"
 # layer -> fireugv sub-packages / modules it may import
 ALLOWED = {
     "base": {"config", "errors", "geometry", "grid", "types", "geodesic"},
-    "sim": {"config", "errors", "geometry", "grid", "types", "sim"},
+    "sim": {"config", "errors", "geometry", "grid", "types", "geodesic", "sim"},  # near-fire spawns
     "mapping": {"config", "errors", "geometry", "grid", "types", "mapping"},
     "perception": {"config", "errors", "geometry", "grid", "types", "perception"},
     "agent": {"config", "errors", "geometry", "grid", "types", "agent"},
