@@ -45,6 +45,9 @@ def _one_thread() -> None:
 
     cv2.setNumThreads(1)
     os.environ["OMP_NUM_THREADS"] = "1"  # read by torch when a checkpoint policy imports it
+    import torch
+
+    torch.set_num_threads(1)
 
 
 def run_episode(job: dict) -> dict:
