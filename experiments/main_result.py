@@ -151,6 +151,8 @@ def _pct(r, k):
 
 def _num(r, k, ci):
     lo, hi = r[ci]
+    if r[k] is None or r[k] != r[k]:  # no episode to average (no success: no TTE)
+        return "—"
     return f"{r[k]:.2f} [{lo:.2f}, {hi:.2f}]"
 
 
@@ -172,7 +174,7 @@ def paper_row(label: str, p: dict) -> str:
 
 def tests_line(t: dict) -> str:
     tt, nav, ext = t["tte_t_test"], t["nav_success_chi2"], t["ext_success_chi2"]
-    return (f"TTE Welch t = {tt['t']:.2f}, p = {tt['p']:.3g}; navigation chi-square = {nav['chi2']:.2f}, "
+    return (f"TTE Welch t = {tt['t']:.2f} (> 0: DQN slower), p = {tt['p']:.3g}; navigation chi-square = {nav['chi2']:.2f}, "
             f"p = {nav['p']:.3g}; extinguishing chi-square = {ext['chi2']:.2f}, p = {ext['p']:.3g}")  # fmt: skip
 
 

@@ -6,7 +6,7 @@ Candidates: every ``main_s<seed>/best.pt`` in ``--grid`` (each already the best 
 evaluations on maps/val) and each run's final policy (``checkpoints/last.pt``). Each is evaluated on
 maps/val, episodes with seeds 200000 .. 200000 + N - 1 (not the periodic evaluation's 100000.., so the
 choice is not made on the episodes that picked ``best.pt``), and ranked by extinguishing success, then
-navigation success, then mean TTE with failures at the limit (lower is better). The winner goes to
+navigation success, then mean TTE with failures at the limit (lower is better), then return. The winner goes to
 ``--out/fireugv_dqn.pt`` (its weights and its run's config, the checkpoint format
 ``fireugv evaluate --policy`` reads), its config to ``--out/fireugv_dqn.yaml``, and the ranking with
 the winner's provenance (run, seed, step, commit, SHA-256) to ``--out/README.md``.
@@ -67,7 +67,7 @@ def main() -> int:
                      "ext": res["ext_success"], "nav": res["nav_success"], "tte": res["tte_with_failures_mean"],
                      "collisions": res["collisions_per_episode"], "return": res["return_mean"]})  # fmt: skip
         print(json.dumps(rows[-1]))
-    rows.sort(key=lambda r: (-r["ext"], -r["nav"], r["tte"]))
+    rows.sort(key=lambda r: (-r["ext"], -r["nav"], r["tte"], -r["return"]))
     win = rows[0]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -92,7 +92,7 @@ def main() -> int:
         "",
         f"Chosen on {args.maps} (never maps/test) by `python experiments/ship_policy.py --grid {args.grid} "
         f"--episodes {args.episodes}`: {args.episodes} episodes each, seeds {VAL_SEED}..{VAL_SEED + args.episodes - 1}, "
-        "ranked by extinguishing, then navigation success, then TTE (failures at the limit).",
+        "ranked by extinguishing, then navigation success, then TTE (failures at the limit), then return.",
         "",
         f"- source: `{win['policy']}` (seed {win['seed']}, step {win['step']:,}), commit {ck.get('commit')}",
         f"- SHA-256 `{sha}`",
