@@ -39,7 +39,7 @@ from fireugv.ablate_report import json_safe
 from fireugv.agent.policy import load_checkpoint
 from fireugv.config import to_dict
 from fireugv.env import with_options
-from fireugv.evaluate import compare, evaluate, summarize
+from fireugv.evaluate import compare, evaluate, summarize, summarize_per_map
 from fireugv.report import seed_curves
 
 SHIPPED = "models/fireugv_dqn.pt"
@@ -64,8 +64,9 @@ TARGETS = {"ext_success": ">= 0.92", "nav_success": ">= 0.95", "collisions_per_e
 
 
 # ---------------------------------------------------------------------- runs
-def runs_in(grid: Path, variant: str, unfinished: bool) -> dict[int, Path]:
-    """seed -> best.pt of the runs ``<grid>/<variant>_s<seed>/`` (finished ones unless ``unfinished``)."""
+def runs_in(grid: Path, variant: str, unfinished: bool) -> dict[int, tuple[Path, int]]:
+    """seed -> (best.pt, trained steps) of the runs ``<grid>/<variant>_s<seed>/`` (finished ones
+    unless ``unfinished``)."""
     out = {}
     for folder in sorted(grid.glob(f"{variant}_s*")):
         m = re.fullmatch(rf"{re.escape(variant)}_s(\d+)", folder.name)
@@ -80,17 +81,13 @@ def runs_in(grid: Path, variant: str, unfinished: bool) -> dict[int, Path]:
                 f"skip {folder}: at {ck['step']} of {ck['run_config'].train.steps} steps (--unfinished)"
             )
             continue
-        out[int(m.group(1))] = best
+        out[int(m.group(1))] = (best, int(ck["step"]))
     return out
 
 
 def run_of(policy: Path) -> Path:
     """The run folder of ``best.pt`` or ``checkpoints/last.pt``."""
     return policy.parent.parent if policy.parent.name == "checkpoints" else policy.parent
-
-
-def trained_steps(policy: Path) -> int:
-    return int(load_checkpoint(run_of(policy) / "checkpoints" / "last.pt")["step"])
 
 
 # ---------------------------------------------------------------------- evaluations
@@ -127,13 +124,6 @@ def cached_evaluate(
         p: sorted((e for e in eps if e["policy"] == p), key=lambda e: e["seed"]) for p in policies
     }
     return results, by
-
-
-def pooled(episodes: list[dict]) -> dict:
-    s = summarize(episodes)
-    maps = sorted({e["map"] for e in episodes})
-    s["per_map"] = {m: summarize([e for e in episodes if e["map"] == m]) for m in maps}
-    return s
 
 
 def change(a: dict, base: dict) -> dict:
@@ -232,22 +222,22 @@ def main() -> int:
             f"no runs of configs/main.yaml in {args.grid}: train them first (experiments/README.md)"
         )
         return 1
-    env = load_checkpoint(next(iter(seeds.values())))[
+    env = load_checkpoint(next(iter(seeds.values()))[0])[
         "run_config"
     ].env  # the env every DQN trained in
     report: dict = {"meta": {"maps": args.maps, "episodes": args.episodes, "seed": 0, "grid": args.grid,
                              "paper": PAPER, "targets": TARGETS}}  # fmt: skip
     astar_eps = astar("map_default", env)
     per_seed, dqn_eps = {}, []
-    for seed, best in seeds.items():
+    for seed, (best, steps) in seeds.items():
         _, by = cached_evaluate(
             [str(best)], args.maps, args.episodes, ev / f"main_s{seed}", env, args.workers
         )
         dqn_eps += by[str(best)]
-        per_seed[seed] = summarize(by[str(best)]) | {"steps": trained_steps(best), "policy": str(best),
+        per_seed[seed] = summarize(by[str(best)]) | {"steps": steps, "policy": str(best),
                                                       "tests_vs_astar": compare(by[str(best)], astar_eps)}  # fmt: skip
-    report["dqn"] = pooled(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
-    report["astar"] = pooled(astar_eps)
+    report["dqn"] = summarize_per_map(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
+    report["astar"] = summarize_per_map(astar_eps)
     report["tests"] = {"dqn_vs_astar": compare(dqn_eps, astar_eps)}
     lines = [f"## Main result ({args.maps})", "", HEAD,
              row(f"DQN+PER, {len(seeds)} seed{'s' * (len(seeds) > 1)} pooled", report["dqn"])]  # fmt: skip
@@ -259,22 +249,22 @@ def main() -> int:
     for seed, r in per_seed.items():
         lines.append(f"- seed {seed} vs A*: {tests_line(r['tests_vs_astar'])}")
     # ---- ablations
-    curves = {"main (DQN+PER)": [run_of(b) for b in seeds.values()]}
+    curves = {"main (DQN+PER)": [run_of(b) for b, _ in seeds.values()]}
     abl_lines = []
     for variant, what in ABLATIONS.items():
         runs = runs_in(Path(args.ablations), variant, args.unfinished)
         if not runs:
             continue
         eps, steps = [], []
-        for seed, best in runs.items():
+        for seed, (best, trained) in runs.items():
             _, by = cached_evaluate([str(best)], args.maps, args.episodes, ev / f"{variant}_s{seed}", load_checkpoint(best)["run_config"].env, args.workers)  # fmt: skip
             eps += by[str(best)]
-            steps.append(trained_steps(best))
-        r = pooled(eps) | {"seeds": sorted(runs), "steps": steps, "what": what}
+            steps.append(trained)
+        r = summarize_per_map(eps) | {"seeds": sorted(runs), "steps": steps, "what": what}
         r["change_vs_dqn"] = change(r, report["dqn"])
         r["tests_vs_dqn"] = compare(eps, dqn_eps)
         report[variant] = r
-        curves[variant] = [run_of(b) for b in runs.values()]
+        curves[variant] = [run_of(b) for b, _ in runs.values()]
         c = r["change_vs_dqn"]
         abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r)[:-1] +
                          f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} |")  # fmt: skip
@@ -296,7 +286,12 @@ def main() -> int:
             cfg = with_options(base_env, **opts)
             _, by = cached_evaluate([str(shipped)], args.maps, args.episodes, ev / f"robust_{name}", cfg, args.workers)  # fmt: skip
             d, a = by[str(shipped)], astar(name, base_env)
-            res = {"what": what, "dqn": pooled(d), "astar": pooled(a), "tests": compare(d, a)}
+            res = {
+                "what": what,
+                "dqn": summarize_per_map(d),
+                "astar": summarize_per_map(a),
+                "tests": compare(d, a),
+            }
             report["robustness"][name] = res
             for label, key in (("DQN", "dqn"), ("A*", "astar")):
                 lines.append(row(f"{name} | {label}", res[key]))

@@ -44,8 +44,8 @@ def _one_thread() -> None:
     import cv2
 
     cv2.setNumThreads(1)
-    os.environ["OMP_NUM_THREADS"] = "1"  # read by torch when a checkpoint policy imports it
-    import torch
+    os.environ["OMP_NUM_THREADS"] = "1"  # OpenMP libraries loaded later
+    import torch  # already imported by the time a checkpoint policy loads: the variable is too late
 
     torch.set_num_threads(1)
 
@@ -130,6 +130,14 @@ def summarize(episodes: list[dict]) -> dict:
     }  # fmt: skip
 
 
+def summarize_per_map(episodes: list[dict]) -> dict:
+    """``summarize`` of all the episodes, with ``per_map``: the same for each map's episodes."""
+    maps = sorted({e["map"] for e in episodes})
+    return summarize(episodes) | {
+        "per_map": {m: summarize([e for e in episodes if e["map"] == m]) for m in maps}
+    }
+
+
 def compare(a: list[dict], b: list[dict]) -> dict:
     """The paper's tests: Welch t-test on TTE (failures at the limit), chi-square on both successes."""
     from scipy import stats
@@ -185,11 +193,7 @@ def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Pat
     by_policy = {
         p: sorted((e for e in done if e["policy"] == p), key=lambda e: e["seed"]) for p in policies
     }
-    results = {p: summarize(eps) for p, eps in by_policy.items()}
-    for p, eps in by_policy.items():
-        results[p]["per_map"] = {
-            m: summarize([e for e in eps if e["map"] == m]) for m in sorted({e["map"] for e in eps})
-        }
+    results = {p: summarize_per_map(eps) for p, eps in by_policy.items()}
     if len(policies) == 2:
         results["tests"] = compare(by_policy[policies[0]], by_policy[policies[1]])
     results["meta"] = {"maps": str(maps), "episodes": episodes, "seed": seed, "policies": policies,

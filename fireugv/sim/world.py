@@ -16,6 +16,7 @@ import numpy as np
 import pybullet as p
 
 from ..config import SimConfig
+from ..errors import ConfigError
 from ..geometry import Pose2
 from ..grid import GridSpec
 from ..types import Action, GroundTruth
@@ -58,11 +59,14 @@ class World:
         self.kind_of: dict[int, str] = {}
         self._build_static()
         self.doors = [Door(c, d, self.cfg.doors) for d in spec.doors]
-        n = max(1, self.cfg.carts.per_loop)
-        self.carts = [Cart(c, s, self.cfg.carts) for s in spec.carts for _ in range(n)]
-        for i, k in enumerate(self.carts):  # each cart keeps behind the next one on its loop
-            if n > 1:
-                k.ahead = self.carts[i - i % n + (i % n + 1) % n]
+        n = self.cfg.carts.per_loop
+        if n < 1:
+            raise ConfigError(f"carts.per_loop: expected >= 1, got {n}")
+        self._cart_loops = [[Cart(c, s, self.cfg.carts) for _ in range(n)] for s in spec.carts]
+        self.carts = [k for loop in self._cart_loops for k in loop]
+        for loop in self._cart_loops:  # each cart keeps behind the next one on its loop
+            for j, k in enumerate(loop if n > 1 else ()):
+                k.ahead = loop[(j + 1) % n]
         self.robot = Robot(c, self.cfg.robot, self.cfg.physics)
         for d in self.doors:
             self.kind_of[d.body] = "door"
@@ -191,13 +195,14 @@ class World:
         self.robot.place(pose or self._spawn_pose(self.rng("spawn")))
         for d in self.doors:
             d.reset(self._rng_doors)
-        n, rng = max(1, self.cfg.carts.per_loop), self.rng("carts")
-        for i, k in enumerate(self.carts):  # copies on one loop follow the first, evenly spaced
-            k.reset(
-                rng,
-                self.robot,
-                None if i % n == 0 else self.carts[i - i % n].s + (i % n) * k.loop_length / n,
-            )
+        rng = self.rng("carts")
+        for (
+            first,
+            *rest,
+        ) in self._cart_loops:  # the others on a loop follow the first, evenly spaced
+            first.reset(rng, self.robot)
+            for j, k in enumerate(rest, 1):
+                k.reset(rng, self.robot, first.s + j * k.loop_length / (len(rest) + 1))
         self.smoke.reset()
         for _ in range(self.cfg.smoke.initial_steps):
             self._step_smoke()
@@ -290,11 +295,10 @@ class World:
             rc, _ = self.spec.grid.world_to_cell(
                 np.stack(np.broadcast_arrays(xs[None, :], ys[:, None]), -1)
             )
-            self._paths = g, self._actor_exclusion()[rc[..., 0], rc[..., 1]]
-        g, actors = self._paths
+            self._paths = g, self._actor_exclusion()[rc[..., 0], rc[..., 1]], xs, ys
+        g, actors, xs, ys = self._paths
         i = int(rng.integers(len(f.radius)))
         path = g.field(*f.position[i]) - f.radius[i]
-        xs, ys = g.spec.cell_centers()
         edge = np.min(np.hypot(xs[None, :, None] - f.position[:, 0], ys[:, None, None] - f.position[:, 1])
                       - f.radius, axis=-1)  # fmt: skip
         ok = g.free & ~actors & (path >= c.min_spawn_distance) & (path <= c.spawn_near_distance)
