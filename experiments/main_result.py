@@ -92,6 +92,11 @@ def run_of(policy: Path) -> Path:
 
 # ---------------------------------------------------------------------- evaluations
 def _sha(path: str) -> str:
+    """A checkpoint's SHA-256; for the built-in A*, its source's (a code change is a new policy)."""
+    if path == "astar":
+        from fireugv.agent import astar
+
+        return "astar:" + hashlib.sha256(Path(astar.__file__).read_bytes()).hexdigest()
     if not path.endswith(".pt"):
         return path
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()

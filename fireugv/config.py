@@ -311,6 +311,10 @@ class PerceptionConfig:
     """[-] clamp (an extinguished fire fades within a few frames)"""
     l_max: float = 4.0
     """[-] clamp (a seen fire is remembered while out of view)"""
+    l_prior: float = -2.0
+    """[-] log-odds of a cell the camera never looked at, in [l_min, 0); at ``l_min`` (the default)
+    unseen and seen-clear look the same. Above ``l_min`` the heat grid remembers where the robot has searched: a cell
+    looked at once drops to ``l_min``, so the heat crop shows the floor still to be searched"""
 
 
 @dataclass(frozen=True)
@@ -344,6 +348,11 @@ class RewardConfig:
     explore: float = 0.0
     """[1/m^2] per m^2 the LiDAR map sees for the first time in the episode (a search bonus, bounded
     by the building's area; 0 = the paper's reward)"""
+    explore_source: str = "lidar"
+    """what ``explore`` counts: ``lidar`` (cells the occupancy grid sees first) or ``camera``
+    (floor the camera looks over first: the heat grid's ``searched`` cells; finding a fire takes
+    looking, and LiDAR maps a room through its doorway). Perception mode ``none`` looks at nothing:
+    there ``camera`` pays nothing"""
     shaping: str = "paper"
     """``paper`` (+progress for getting closer, straight-line) or ``geodesic`` (potential-based:
     progress * (d_before - gamma * d_after) on path distances, which leaves the optimal policy unchanged)"""
@@ -496,6 +505,11 @@ class DQNConfig:
     """[env steps] ... over this many steps, then held"""
     eval_epsilon: float = 0.0
     """[-] epsilon of the greedy policy when evaluated"""
+    demo_weight: float = 0.0
+    """[-] weight of the large-margin loss on demonstration transitions (Hester et al. 2018,
+    DQfD): ``max_a [Q(s, a) + margin (a != a_E)] - Q(s, a_E)``; 0 = TD loss only"""
+    demo_margin: float = 0.8
+    """[-] the margin by which the demonstrator's action must beat every other (DQfD's 0.8)"""
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,9 @@ key             space                  meaning
 ``occupancy``   Box(0, 255, (64, 64))  uint8 SLAM occupancy, heading-up ego crop (0 free, 128 unknown,
                                        255 occupied), robot at the centre facing the top
 ``heat``        Box(0, 255, (64, 64))  uint8 heat-grid belief, same crop; remembered heat outside the
-                                       window drawn on its border along its bearing
+                                       window drawn on its border along its bearing; with
+                                       ``perception.l_prior`` above ``l_min``, floor the camera never
+                                       looked at is faint heat (a memory of what was searched)
 ``velocity``    Box(-5, 5, (2,))       float32 [m/s, rad/s] wheel-odometry linear and angular velocity
 ==============  =====================  ==========================================================
 
@@ -16,7 +18,8 @@ Actions: ``Discrete(5)`` = forward, turn_left, turn_right, idle, spray (``fireug
 
 Reward (``fireugv.reward``, weights in ``RewardConfig``): +1 for reducing the distance to the nearest
 burning fire, +5 per fire extinguished, -0.1 per step, -1 per collision; optionally geodesic
-potential-based progress (path lengths round the static building, ``fireugv.geodesic``).
+potential-based progress (path lengths round the static building, ``fireugv.geodesic``) and a
+search bonus per m^2 first mapped by the LiDAR or first looked over by the camera.
 
 Episode end: terminated when every fire is out; truncated after ``max_steps`` (500).
 
@@ -43,7 +46,7 @@ from .observation import ObservationBuilder
 from .perception.detector import make_detector
 from .perception.heat_grid import HeatGrid
 from .perception.registration import ThermalRegistration
-from .reward import episode_end, reached_fire, reward
+from .reward import check_reward, episode_end, reached_fire, reward
 from .sim.mapfile import load_map
 from .sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 from .sim.world import World
@@ -85,6 +88,7 @@ class FireUGVEnv(gym.Env):
     def __init__(self, maps="maps/train", config: EnvConfig | None = None, render_mode: str | None = None,
                  fusion=None, pose=None, smoke=None, doors=None, carts=None):  # fmt: skip
         self.cfg = with_options(config or EnvConfig(), fusion, pose, smoke, doors, carts)
+        check_reward(self.cfg.reward)
         self.render_mode = render_mode
         c = self.cfg
         self.specs = [
@@ -135,7 +139,12 @@ class FireUGVEnv(gym.Env):
         before = self.truth
         self.truth = self.world.step(int(action))
         obs = self._sense()
-        new_area = self.occupancy.new_cells * self.occupancy.spec.resolution**2
+        fresh = (
+            self._searched_now
+            if self.cfg.reward.explore_source == "camera"
+            else self.occupancy.new_cells
+        )
+        new_area = fresh * self.occupancy.spec.resolution**2
         total, terms = reward(before, self.truth, self.cfg.reward, self.distance, new_area)
         terminated, truncated = episode_end(self.truth, self.cfg.max_steps)
         self._record(self.truth)
@@ -143,9 +152,8 @@ class FireUGVEnv(gym.Env):
 
     def belief(self) -> Belief:
         """The robot's belief grids and pose estimate (for the A* baseline; views, not copies)."""
-        return Belief(
-            self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec, self.pose_estimate
-        )
+        return Belief(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
+                      self.pose_estimate, self.heat.searched)  # fmt: skip
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -167,6 +175,7 @@ class FireUGVEnv(gym.Env):
         self.last_scan = scan
         self.pose_estimate = self.pose_est.update(scan, odom, truth.robot_pose)
         self.occupancy.update(scan, self.pose_estimate)
+        self._searched_now = 0  # heat-grid cells looked at for the first time this step
         if self.detector.sees and truth.step % self.cfg.camera_period == 0:
             rgb = self.camera.read(w)
             th = self.thermal.read(w, rgb)
@@ -177,6 +186,7 @@ class FireUGVEnv(gym.Env):
             self.heat.update(
                 self.last_frames[2], rgb.depth_m, rgb.intrinsics, rgb.extrinsics, self.pose_estimate
             )
+            self._searched_now = self.heat.new_searched
         obs = self.builder.build(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
                                  self.pose_estimate, (odom.v, odom.w))  # fmt: skip
         return obs.as_dict()

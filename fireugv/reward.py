@@ -14,6 +14,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .config import RewardConfig
+from .errors import ConfigError
 from .types import NAV_REACH, GroundTruth
 
 
@@ -32,6 +33,14 @@ def nearest_fire_distance(truth: GroundTruth, distance: Callable | None = None) 
     else:
         d = np.array([distance(p.x, p.y, fx, fy) for fx, fy in pos])
     return float(np.min(d - rad))
+
+
+def check_reward(cfg: RewardConfig) -> None:
+    """Raise ``ConfigError`` naming a reward option that has no meaning."""
+    for name, value, known in (("shaping", cfg.shaping, ("paper", "geodesic")),
+                               ("explore_source", cfg.explore_source, ("lidar", "camera"))):  # fmt: skip
+        if value not in known:
+            raise ConfigError(f"env.reward.{name}: {value!r} is not one of {', '.join(known)}")
 
 
 def reward(

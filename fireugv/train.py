@@ -287,8 +287,10 @@ class Trainer:
                     actions = self.rng.integers(5, size=t.n_envs)
                 else:
                     actions = self.learner.act(grid, vel, eps, self.rng)
+                demo = None
                 if "expert_action" in infos:  # demonstration episodes: the A* baseline drives
-                    actions = np.where(infos["expert_action"] >= 0, infos["expert_action"], actions)
+                    demo = infos["expert_action"] >= 0
+                    actions = np.where(demo, infos["expert_action"], actions)
                 pending = _step_async(envs, actions)
                 for _ in range(int(due)):  # the learner trains while the workers step
                     batch = self.replay.sample(c.dqn.batch_size, self.step)
@@ -302,7 +304,7 @@ class Trainer:
                         f"env returned a non-finite reward {rew} at step {self.step}"
                     )
                 valid = ~prev_done
-                self.replay.add(obs, actions, rew, next_obs, term, trunc, valid)
+                self.replay.add(obs, actions, rew, next_obs, term, trunc, valid, demo)
                 n = int(valid.sum())
                 self.step += n
                 bar.update(n)

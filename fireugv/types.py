@@ -135,9 +135,11 @@ class Belief:
 
     occupancy : (H, W) uint8, 0 free ... 255 occupied, 128 unknown.
     heat : (H, W) uint8, 0 no fire ... 255 surely fire.
+    searched : (H, W) bool, cells the camera has looked at (None: not tracked).
     """
 
     occupancy: np.ndarray
     heat: np.ndarray
     spec: GridSpec
     pose: Pose2
+    searched: np.ndarray | None = None

@@ -7,7 +7,7 @@ import math
 import cv2
 import numpy as np
 
-from fireugv.agent.astar import AStarPolicy, astar
+from fireugv.agent.astar import AStarConfig, AStarPolicy, astar
 from fireugv.geometry import Pose2
 from fireugv.grid import GridSpec
 from fireugv.types import Action, Belief
@@ -121,3 +121,30 @@ def test_exploration_keeps_its_frontier_until_it_is_mapped():
     b2 = Belief(occ, b.heat, SPEC, b.pose)
     blocked, unknown, spec = pol.planning_grid(b2)
     assert pol._committed_goal(b2, np.zeros_like(blocked), spec) is None
+
+
+def test_explores_floor_the_camera_has_not_looked_at_not_specks():
+    """A room mapped all round (no LiDAR frontier): with ``Belief.searched`` the goal is the unsearched
+    half of the room; a speck of unsearched floor, or the floor under the robot, is no goal."""
+    occ = np.full(SPEC.shape, 255, np.uint8)
+    xs, ys = SPEC.cell_centers()
+    room = (np.abs(ys)[:, None] < 2.0) & (np.abs(xs)[None, :] < 4.0)
+    occ[room] = 0
+    heat = np.zeros(SPEC.shape, np.uint8)
+    searched = room & (xs[None, :] < 1.0)  # the west part was looked at, the east part was not
+    pose = Pose2(0.0, 0.0, math.pi)
+    pol = AStarPolicy()
+    pol.act(None, Belief(occ, heat, SPEC, pose, searched.copy()))
+    assert pol.goal is not None and pol.goal[0] > 1.0, "heads for the unsearched east part"
+    pol = AStarPolicy()
+    pol.act(None, Belief(occ, heat, SPEC, pose))
+    assert pol.goal is None
+    speck = room.copy()
+    speck[100, 130] = False  # one unsearched cell 3 m east, and the robot's own surroundings
+    speck[(np.abs(ys)[:, None] < 0.5) & (np.abs(xs)[None, :] < 0.5)] = False
+    pol = AStarPolicy()
+    pol.act(None, Belief(occ, heat, SPEC, pose, speck))
+    assert pol.goal is None
+    pol = AStarPolicy(AStarConfig(search=False))
+    pol.act(None, Belief(occ, heat, SPEC, pose, searched))
+    assert pol.goal is None, "search off: LiDAR frontiers only"

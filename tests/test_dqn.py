@@ -154,3 +154,27 @@ def test_obs_to_arrays_batches_single_and_vector_observations():
     assert g.shape == (1, 2, 64, 64) and g[0, 1].max() == 1 and v.shape == (1, 2)
     ob = {k: np.stack([x, x]) for k, x in o.items()}
     assert obs_to_arrays(ob)[0].shape == (2, 2, 64, 64)
+
+
+def test_demo_margin_loss_makes_the_demonstrators_action_the_greedy_one():
+    """All rewards 0: TD alone leaves the actions tied. With ``demo_weight`` the demonstrator's
+    action (always 2 here) must win by the margin on its transitions; the margin term is then ~0."""
+    rng = np.random.default_rng(0)
+    replay = make_replay("uniform", 256, n_envs=1, seed=0)
+    obs = {"occupancy": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
+           "heat": np.zeros((1, 64, 64), np.uint8), "velocity": np.zeros((1, 2), np.float32)}  # fmt: skip
+    for i in range(64):
+        nxt = {k: np.roll(v, 1, axis=-1) if v.dtype == np.uint8 else v for k, v in obs.items()}
+        replay.add(obs, np.array([2]), np.zeros(1), nxt, np.array([True]), np.array([False]),
+                   demo=np.array([i % 2 == 0]))  # fmt: skip
+        obs = nxt
+    cfg = dataclasses.replace(DQNConfig(), lr=1e-3, demo_weight=1.0)
+    learner = DQNLearner(cfg, seed=0)
+    margins = [learner.update(replay.sample(32))["margin"] for _ in range(200)]
+    assert margins[0] > 0.3 and np.mean(margins[-10:]) < 0.1 * margins[0]
+    b = replay.sample(64)
+    q = learner.q_values(b.grid[b.demo], b.velocity[b.demo])
+    assert (q.argmax(1) == 2).all()
+    assert (q[:, 2] - np.delete(q, 2, axis=1).max(1) > 0.5).all(), "wins by about the margin"
+    plain = DQNLearner(DQNConfig(), seed=0)
+    assert plain.update(replay.sample(32))["margin"] == 0.0  # off by default: the paper's loss

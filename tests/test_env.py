@@ -11,6 +11,7 @@ from conftest import ROOT, corridor, make_map
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.config import EnvConfig, RewardConfig
+from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
 from fireugv.reward import episode_end, reward
 from fireugv.sim.world import World
@@ -149,6 +150,36 @@ def test_explore_pays_for_map_seen_for_the_first_time_only():
     env.close()
     # the paper's reward has no such term
     assert "explore" not in reward(u.truth, u.truth, RewardConfig(), new_area=3.0)[1]
+
+
+def test_camera_search_bonus_pays_for_floor_looked_at_first_and_follows_the_camera_period():
+    """``explore_source: camera``: the bonus is the heat grid's newly searched area x the weight,
+    0 on steps the camera does not run; a bad source is a named config error."""
+    r = dataclasses.replace
+    cfg = r(EnvConfig(), camera_period=2,
+            reward=r(RewardConfig(), explore=0.2, explore_source="camera"),
+            mapping=r(EnvConfig().mapping, pose="ground_truth"),
+            perception=r(EnvConfig().perception, l_prior=-1.4))  # fmt: skip
+    env = gym.make("FireUGV-v0", maps=str(ROOT / "maps" / "train" / "rooms_a.yaml"), config=cfg)
+    env.reset(seed=0)
+    u = env.unwrapped
+    res2 = u.occupancy.spec.resolution**2
+    pays, fresh = [], []
+    for _ in range(24):
+        before = u.heat.searched.sum()
+        pays.append(env.step(Action.TURN_LEFT)[4]["reward_terms"]["explore"])
+        fresh.append((u.heat.searched.sum() - before) * res2)
+    assert pays == pytest.approx([0.2 * a for a in fresh])
+    odd = [p for p, t in zip(pays, range(1, 25)) if t % 2]  # steps 1, 3, ...: no camera frame
+    assert sum(pays) > 2.0 and not any(odd)
+    u.world.place_robot(Pose2(12.0, 6.5, 0.0))  # the far room: LiDAR and camera both see it new
+    env.step(Action.IDLE)
+    assert env.step(Action.IDLE)[4]["reward_terms"]["explore"] > 0.2 * 1.0
+    env.close()
+    with pytest.raises(ConfigError, match="explore_source"):
+        gym.make(
+            "FireUGV-v0", maps=MAP, config=r(cfg, reward=r(cfg.reward, explore_source="sonar"))
+        )
 
 
 def test_truncation_at_the_step_limit():

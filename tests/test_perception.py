@@ -130,3 +130,37 @@ def test_heat_grid_remembers_fire_not_radiator_and_fades_when_out(scene):
     w.place_robot(Pose2(4.8, 1.0, 0.45))
     look(4)
     assert near_max(grid, FIRE) < 0.5
+
+
+def test_heat_grid_prior_remembers_where_the_camera_has_looked(scene):
+    """With ``l_prior`` above ``l_min``: unseen floor is faint heat, floor in view drops to 0 and is
+    marked searched, ``new_searched`` counts only first looks, and ``reset`` forgets it all."""
+    w, cam, th = scene
+    w.set_fires(np.zeros((0, 2)), np.zeros(0), np.zeros(0))
+    spec = GridSpec(0.0, 0.0, 0.1, 100, 30)
+    cfg = PerceptionConfig(l_prior=-1.4)
+    grid, det = HeatGrid(cfg, spec), make_detector(cfg)
+    prior_u8 = grid.as_uint8()[0, 0]
+    assert prior_u8 == round(0.6 * 255 / 6.0) and not grid.searched.any()
+
+    def look():
+        f, temp, _ = frames(w, cam, th)
+        grid.update(det.detect(f.rgb, temp), f.depth_m, f.intrinsics, f.extrinsics, w.robot.pose)
+
+    look()
+    first = grid.new_searched
+    assert first == grid.searched.sum() > 100, "the floor ahead is searched"
+    xs, ys = spec.cell_centers()
+    ahead = grid.searched & (xs[None, :] > 5.5)  # ahead of the robot at x 4.8, facing +x
+    behind = np.broadcast_to(xs[None, :] < 4.0, spec.shape)
+    assert ahead.any() and not (grid.searched & behind).any(), "only what is in view"
+    assert (grid.as_uint8()[grid.searched] < prior_u8).all(), "searched floor is cooler"
+    assert (grid.as_uint8()[behind] == prior_u8).all(), "unseen floor keeps the prior"
+    look()
+    assert grid.new_searched < first / 10, "a second look at the same view finds little new"
+    grid.reset()
+    assert not grid.searched.any() and (grid.as_uint8() == prior_u8).all()
+    # the default prior is l_min: unseen and seen-clear are the same 0, as before
+    assert HeatGrid(PerceptionConfig(), spec).as_uint8().max() == 0
+    with pytest.raises(ValueError, match="l_prior"):
+        HeatGrid(PerceptionConfig(l_prior=0.5), spec)

@@ -552,3 +552,35 @@ def test_checkpoint_round_trip_resumes_sampling_identically(kind, tmp_path):
         twin.step(ends, ~ends)
     with pytest.raises(ValueError, match="n_step"):
         make_replay(kind, 20, 2, grid_size=S, seed=7).load(tmp_path / "replay.npz")
+
+
+def test_demo_flags_are_stored_sampled_checkpointed_and_optional_in_old_states(tmp_path):
+    """``add(..., demo=)`` marks a demonstrator's rows; batches carry the flag with their rows; a
+    saved buffer keeps it, and a state saved before the flag existed loads as all False."""
+    buf = make_replay("uniform", 64, 2, grid_size=S, seed=1)
+    rng = np.random.default_rng(0)
+    obs = {"occupancy": rng.integers(0, 256, (2, S, S), dtype=np.uint8),
+           "heat": np.zeros((2, S, S), np.uint8), "velocity": np.zeros((2, 2), np.float32)}  # fmt: skip
+    for i in range(20):
+        nxt = {k: v.copy() for k, v in obs.items()}
+        nxt["velocity"] = np.full((2, 2), float(i + 1), np.float32)
+        act = np.array([i % 5, (i + 1) % 5])
+        buf.add(obs, act, np.zeros(2), nxt, np.zeros(2, bool), np.zeros(2, bool),
+                demo=np.array([True, False]))  # fmt: skip
+        obs = nxt
+    b = buf.sample(64)
+    # sub-env 0 was the demonstrator: slots are t * n_envs + e
+    env0 = b.indices % 2 == 0
+    assert b.demo.dtype == bool and (b.demo == env0).all() and b.demo.any() and (~b.demo).any()
+    assert buf.stored_demo().sum() == len(buf) // 2
+    buf.save(tmp_path / "r.npz")
+    again = make_replay("uniform", 64, 2, grid_size=S, seed=1)
+    again.load(tmp_path / "r.npz")
+    assert (again.stored_demo() == buf.stored_demo()).all()
+    state = {k: v for k, v in buf.state_dict().items() if k != "demo"}
+    old = make_replay("uniform", 64, 2, grid_size=S, seed=1)
+    old.load_state_dict(state)
+    assert len(old) == len(buf) and not old.stored_demo().any()
+    with pytest.raises(ValueError, match="demo"):
+        buf.add(obs, np.zeros(2, int), np.zeros(2), obs, np.zeros(2, bool), np.zeros(2, bool),
+                demo=np.array([True]))  # fmt: skip

@@ -287,3 +287,4 @@ def test_a_run_with_demonstrations_stores_the_experts_driving(tiny, tmp_path):
     env.close()
     assert acts[: len(own)].tolist() == own
     assert np.mean(acts == 0) > 0.3 and np.mean(acts == 4) > 0.05  # it drives and sprays
+    assert tr.replay.stored_demo().all(), "every stored transition is flagged a demonstration"

@@ -4,7 +4,9 @@ On the robot's own belief (occupancy and heat grids, estimated pose — what the
 cropping), each step:
 
 1. goal: the hottest heat-grid cell over ``heat_threshold``; with none, the nearest frontier (a
-   known-free cell next to unknown space): frontier exploration;
+   known-free cell next to unknown space) or, where the belief tracks it, the nearest known-free
+   floor the camera has not looked at (LiDAR maps a room through its doorway long before the
+   camera sees into it): frontier exploration;
 2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
    radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
    steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
@@ -60,6 +62,13 @@ class AStarConfig:
     two frontiers whose path lengths take turns at being the shortest)"""
     goal_reached: float = 0.4
     """[m] an exploration goal this close counts as reached"""
+    search: bool = True
+    """explore toward known-free floor the camera has not looked at, too (``Belief.searched``)"""
+    search_min: float = 0.3
+    """[m] unsearched floor narrower than this (specks, strips along walls) is not a goal"""
+    search_skip: float = 0.8
+    """[m] unsearched floor this close to the robot is not a goal (the camera cannot look down at
+    its own wheels)"""
 
 
 class AStarPolicy:
@@ -124,15 +133,18 @@ class AStarPolicy:
             and self._moving
         ):
             self.stuck = min(self.stuck + 2, 6)
-            # remember where it pushed (a corner, a low edge the LiDAR misses) as an obstacle
-            ahead = self.cfg.inflate + 0.1
-            self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
-                               self.t + self.cfg.bump_memory))  # fmt: skip
+            self._bump_ahead(pose)  # where it pushed: a corner, a low edge the LiDAR misses
         else:
             self.stuck = max(0, self.stuck - 1)
         self.last_pose = pose
 
     _moving = False
+
+    def _bump_ahead(self, pose) -> None:
+        """Remember the spot just ahead as an obstacle for ``bump_memory`` steps."""
+        ahead = self.cfg.inflate + 0.1
+        self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
+                           self.t + self.cfg.bump_memory))  # fmt: skip
 
     def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
         """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
@@ -179,6 +191,7 @@ class AStarPolicy:
             frontier[max(sr - 2, 0) : sr + 3, max(sc - 2, 0) : sc + 3] = (
                 False  # not where it stands
             )
+            frontier |= self._unsearched(b, known_free, spec, (sr, sc))
             goal, target = frontier, None
             kept = self._committed_goal(b, frontier, spec)
             if kept is not None:  # the same frontier as before, while it still is one
@@ -193,6 +206,25 @@ class AStarPolicy:
         )
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
+
+    def _unsearched(self, b: Belief, known_free: np.ndarray, spec: GridSpec, robot) -> np.ndarray:
+        """Known-free planning cells the camera has not looked at, specks and the robot's own
+        surroundings left out (all False when the belief does not track searching)."""
+        c = self.cfg
+        if not c.search or b.searched is None:
+            return np.zeros_like(known_free)
+        k = max(1, int(round(c.plan_cell / b.spec.resolution)))
+        h, w = known_free.shape
+        fresh = ~b.searched[: h * k, : w * k].reshape(h, k, w, k).any(axis=(1, 3))
+        fresh &= known_free
+        r = max(1, int(round(c.search_min / spec.resolution / 2)))
+        disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
+        fresh = cv2.morphologyEx(fresh.astype(np.uint8), cv2.MORPH_OPEN, disk).astype(bool)
+        yy, xx = np.ogrid[:h, :w]
+        fresh &= (yy - robot[0]) ** 2 + (xx - robot[1]) ** 2 > (
+            c.search_skip / spec.resolution
+        ) ** 2
+        return fresh
 
     def _committed_goal(self, b: Belief, frontier: np.ndarray, spec: GridSpec):
         """The cell of the current exploration goal, if it should be kept (else None)."""
@@ -232,10 +264,8 @@ class AStarPolicy:
                 break
         bearing = wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw)
         if self.escape and not self._front_blocked(belief):
-            self.escape, self.escape_steps = (
-                0,
-                0,
-            )  # front clear: one step forward before aiming again
+            # front clear: one step forward before aiming again
+            self.escape, self.escape_steps = 0, 0
             self._moving = True
             return int(Action.FORWARD)
         if abs(bearing) > c.aim_tol and not self.escape:

@@ -78,9 +78,18 @@ class DQNLearner:
                 pick = q_next.argmax(dim=1, keepdim=True)
             y = r + disc * q_next.gather(1, pick).squeeze(1)
         with self._autocast():
-            q = self._net(s, v).gather(1, a[:, None]).squeeze(1)
+            q_all = self._net(s, v)
+        q = q_all.gather(1, a[:, None]).squeeze(1)
         td = q - y
         loss = (w * F.huber_loss(q, y, reduction="none", delta=c.huber_delta)).mean()
+        margin = torch.zeros(())
+        if c.demo_weight and batch.demo.any():
+            # DQfD's supervised term on the demonstrator's transitions: its action must beat every
+            # other by ``demo_margin``, so the greedy policy takes it where TD alone leaves ties
+            demo = torch.as_tensor(batch.demo)
+            lifted = q_all + c.demo_margin * (1.0 - F.one_hot(a, q_all.shape[1]).to(q_all.dtype))
+            margin = (lifted.max(dim=1).values - q)[demo].sum() / len(q)
+            loss = loss + c.demo_weight * margin
         self.optim.zero_grad(set_to_none=True)
         loss.backward()
         grad_norm = torch.nn.utils.clip_grad_norm_(self.net.parameters(), c.grad_clip)
@@ -92,7 +101,7 @@ class DQNLearner:
                 f"DQN loss is {loss_v} at update {self.updates}: check rewards and the learning rate"
             )
         return {"loss": loss_v, "q": float(q.detach().mean()), "grad_norm": float(grad_norm),
-                "td_abs": td.detach().abs().numpy()}  # fmt: skip
+                "margin": float(margin.detach()), "td_abs": td.detach().abs().numpy()}  # fmt: skip
 
     def sync_target(self) -> None:
         self.target.load_state_dict(self.net.state_dict())

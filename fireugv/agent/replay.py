@@ -194,6 +194,7 @@ class Batch:
     discount : (B,) float32          ``gamma^n' (1 - terminated)``: the bootstrap factor
     weights : (B,) float32           importance-sampling weights (all 1 for uniform replay)
     indices : (B,) int64             buffer slots, for ``update_priorities``
+    demo : (B,) bool                 the action was a demonstrator's (``add(..., demo=)``)
     """
 
     grid: np.ndarray
@@ -205,6 +206,7 @@ class Batch:
     discount: np.ndarray
     weights: np.ndarray
     indices: np.ndarray
+    demo: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -220,6 +222,7 @@ class _Rows:
     next_velocity: np.ndarray  # (k, 2) float32
     terminated: np.ndarray  # (k,) bool
     truncated: np.ndarray  # (k,) bool (False where terminated: termination takes precedence)
+    demo: np.ndarray  # (k,) bool
 
 
 class _FinalObservations:
@@ -302,6 +305,7 @@ class _Storage:
         self._grid = np.zeros((*shape, 2, s, s), dtype=np.uint8)
         self._velocity = np.zeros((*shape, 2), dtype=np.float32)
         self._action = np.zeros(shape, dtype=np.int64)
+        self._demo = np.zeros(shape, dtype=bool)
         self._reward = np.zeros(shape, dtype=np.float32)
         self._terminated = np.zeros(shape, dtype=bool)
         self._truncated = np.zeros(shape, dtype=bool)
@@ -324,6 +328,10 @@ class _Storage:
         """(len,) the actions of the sampleable transitions (in storage order)."""
         return self._action[self._ready]
 
+    def stored_demo(self) -> np.ndarray:
+        """(len,) bool: which of those were a demonstrator's (in the same order)."""
+        return self._demo[self._ready]
+
     def nbytes(self) -> int:
         """Bytes held by the buffer's arrays."""
         arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
@@ -342,6 +350,7 @@ class _Storage:
         terminated: np.ndarray,
         truncated: np.ndarray,
         valid: np.ndarray | None = None,
+        demo: np.ndarray | None = None,
     ) -> None:
         """Store one vector-env step: the rows of the sub-envs where ``valid`` is True.
 
@@ -353,8 +362,9 @@ class _Storage:
         action : (n_envs,) int; reward : (n_envs,) finite float
         terminated, truncated : (n_envs,) bool, Gymnasium's episode ends (both: terminated)
         valid : (n_envs,) bool, which rows are real transitions (default: all)
+        demo : (n_envs,) bool, which actions were a demonstrator's (default: none)
         """
-        rows = self._check_add(obs, action, reward, next_obs, terminated, truncated, valid)
+        rows = self._check_add(obs, action, reward, next_obs, terminated, truncated, valid, demo)
         if not rows.envs.size:
             return
         self._check_continuity(rows)
@@ -362,6 +372,7 @@ class _Storage:
         self._evict(t, envs)
         self._grid[t, envs], self._velocity[t, envs] = rows.grid, rows.velocity
         self._action[t, envs], self._reward[t, envs] = rows.action, rows.reward
+        self._demo[t, envs] = rows.demo
         self._terminated[t, envs], self._truncated[t, envs] = rows.terminated, rows.truncated
         cut = rows.truncated
         if cut.any():
@@ -420,7 +431,9 @@ class _Storage:
         self._ready[done_rows, done_envs] = True
         self._on_ready(done_rows * self.n_envs + done_envs)
 
-    def _check_add(self, obs, action, reward, next_obs, terminated, truncated, valid) -> _Rows:
+    def _check_add(
+        self, obs, action, reward, next_obs, terminated, truncated, valid, demo
+    ) -> _Rows:
         n, s = self.n_envs, self.grid_size
         grid = np.stack([_array(obs, k, (n, s, s), np.uint8, "obs") for k in GRID_KEYS], axis=1)
         velocity = _array(obs, "velocity", (n, 2), np.float32, "obs")
@@ -433,6 +446,7 @@ class _Storage:
         terminated = _vector(terminated, "terminated", n, np.bool_)
         truncated = _vector(truncated, "truncated", n, np.bool_)
         valid = np.ones(n, bool) if valid is None else _vector(valid, "valid", n, np.bool_)
+        demo = np.zeros(n, bool) if demo is None else _vector(demo, "demo", n, np.bool_)
         if (action[valid] < 0).any():
             raise ValueError(f"add: action: expected >= 0, got {action}")
         for name, value in (("reward", reward), ("obs['velocity']", velocity)):
@@ -449,6 +463,7 @@ class _Storage:
             next_velocity=next_velocity[envs],
             terminated=terminated[envs],
             truncated=truncated[envs] & ~terminated[envs],  # termination takes precedence
+            demo=demo[envs],
         )
 
     def _check_continuity(self, rows: _Rows) -> None:
@@ -509,6 +524,7 @@ class _Storage:
             discount=(self.gamma**n_eff * ~terminated).astype(np.float32),
             weights=weights.astype(np.float32),
             indices=indices.astype(np.int64),
+            demo=self._demo[t, e],
         )
 
     # -- sampler hooks -------------------------------------------------------------------------
@@ -573,6 +589,8 @@ class _Storage:
         self._allocate()
         filled = len(state["grid"])
         for name in _ROW_ARRAYS:
+            if name in _OPTIONAL and name not in state:
+                continue  # a checkpoint from before the field existed: its default (all False)
             getattr(self, "_" + name)[:filled] = state[name]
         for name in _ENV_ARRAYS:
             getattr(self, "_" + name)[:] = state[name]
@@ -597,7 +615,8 @@ class _Storage:
 
 
 # the arrays a checkpoint holds: per row (the filled rows only) and per sub-env
-_ROW_ARRAYS = "grid velocity action reward terminated truncated final_id ready".split()
+_ROW_ARRAYS = "grid velocity action reward terminated truncated final_id ready demo".split()
+_OPTIONAL = {"demo"}  # added after checkpoints existed
 _ENV_ARRAYS = "cursor written pending last_grid last_velocity continues".split()
 
 

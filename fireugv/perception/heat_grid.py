@@ -4,6 +4,10 @@ over time with a Bayesian (log-odds) update.
 Every pixel within range votes for the cell its 3D point falls in: fire with its probability,
 not-fire with the rest. Cells in view are updated (so extinguished fires fade); cells out of view
 keep their belief (seen fires are remembered). The grid shares the occupancy grid's ``GridSpec``.
+
+Cells never looked at start at the prior ``l_prior`` (``l_min`` unless set): with a prior above
+``l_min`` the grid is also a memory of where the robot has searched. ``searched`` marks every cell
+any frame voted on; ``new_searched`` counts those the last update marked for the first time.
 """
 
 from __future__ import annotations
@@ -23,8 +27,15 @@ class HeatGrid:
 
     def __init__(self, cfg: PerceptionConfig, spec: GridSpec):
         self.cfg, self.spec = cfg, spec
-        self.log_odds = np.full(spec.shape, cfg.l_min, dtype=np.float32)
-        self._u8 = np.zeros(spec.shape, dtype=np.uint8)
+        if not cfg.l_min <= cfg.l_prior < 0.0:
+            raise ValueError(
+                f"perception.l_prior: {cfg.l_prior} not in [l_min, 0) = [{cfg.l_min}, 0)"
+            )
+        self.l_prior = float(cfg.l_prior)
+        self.log_odds = np.full(spec.shape, self.l_prior, dtype=np.float32)
+        self._u8 = np.full(spec.shape, self._to_u8(np.float32(self.l_prior)), dtype=np.uint8)
+        self.searched = np.zeros(spec.shape, dtype=bool)
+        self.new_searched = 0
         # per-frame scratch of each cell's largest vote, left all 0 after each update
         self._best = np.zeros(spec.height * spec.width, dtype=np.float32)
         self._samples = np.arange(0.0, cfg.max_range, spec.resolution)  # [m] along see-through rays
@@ -32,9 +43,11 @@ class HeatGrid:
         self._rays: tuple = ((), None, None)  # (shape + K, x/z, y/z) of every pixel, made once
 
     def reset(self) -> None:
-        """Forget everything: every cell at ``l_min`` (no fire believed anywhere)."""
-        self.log_odds.fill(self.cfg.l_min)
-        self._u8.fill(0)
+        """Forget everything: every cell back at the prior, nothing searched."""
+        self.log_odds.fill(self.l_prior)
+        self._u8.fill(self._to_u8(np.float32(self.l_prior)))
+        self.searched.fill(False)
+        self.new_searched = 0
 
     def project(self, depth_m: np.ndarray, K: np.ndarray, T_robot_cam: np.ndarray, pose: Pose2):
         """Map-frame 3D points of every pixel: (H, W, 3) [m] (x, y, z) and the camera's (x, y)."""
@@ -97,6 +110,7 @@ class HeatGrid:
             vy.append((eye[1] + ((y[r, k] - eye[1]) / d)[:, None] * t[None, :])[keep])
             vp.append(np.zeros(int(keep.sum()), dtype=np.float32))
         cells, inside = self.spec.flat_cells(np.concatenate(vx), np.concatenate(vy))
+        self.new_searched = 0
         if not len(cells):
             return
         # per-cell largest vote, scattered into a scratch grid (cells repeat) and cleared again
@@ -110,6 +124,10 @@ class HeatGrid:
             flat[cells] + vote * c.l_hit + (1.0 - vote) * c.l_miss, c.l_min, c.l_max
         )
         self._u8.reshape(-1)[cells] = self._to_u8(flat[cells])
+        searched = self.searched.reshape(-1)
+        fresh = cells[~searched[cells]]
+        self.new_searched = len(np.unique(fresh)) if len(fresh) else 0
+        searched[fresh] = True
 
     def probability(self) -> np.ndarray:
         """(H, W) float32 fire probability."""
@@ -120,7 +138,7 @@ class HeatGrid:
         return np.round((log_odds - c.l_min) * (255.0 / (c.l_max - c.l_min))).astype(np.uint8)
 
     def as_uint8(self) -> np.ndarray:
-        """(H, W) uint8 heat: 0 at ``l_min`` (unseen or seen clear) ... 255 at ``l_max``.
+        """(H, W) uint8 heat: 0 at ``l_min`` (seen clear; unseen too without a prior) ... 255 at ``l_max``.
 
         Kept up to date cell by cell in ``update``: reading it costs nothing. Do not write to it.
         """
