@@ -1,4 +1,4 @@
-# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and five changes, each found
+# The main result's DQN+PER: the paper's settings (configs/paper.yaml) and the changes below, each found
 # by a measured failure of the paper's own (results/README.md, "Deviations from the paper"):
 # - geodesic progress at discount 1: the paper's straight-line "+1 when closer" is farmed by circling
 #   (results/short_100k), and at discount 0.99 a robot standing still earns 0.01 d per step
@@ -14,18 +14,32 @@
 #   baseline, stored in the replay like the agent's own (fireugv.agent.demo): with the three changes
 #   above but no demonstrations (runs/main_v1), navigation success on maps/val was still 0 at 100k
 #   steps while the greedy policy dithered between left and right turns;
-# - 3-step returns, so that the +5 of a fire put out reaches the approach faster.
+# - 3-step returns, so that the +5 of a fire put out reaches the approach faster;
+# session 4 (results/dev_runs/main_search, main_dqfd): the greedy policy still dithered, idled or
+# sprayed in place, hardly ever driving forward:
+# - a memory of what has been searched: floor the camera never looked at is faint heat in the heat
+#   crop (perception.l_prior -1.4), and the search bonus pays for floor the camera looks over first
+#   (reward.explore_source camera), because LiDAR maps a room through its doorway without seeing in;
+# - DQfD's large-margin loss on the demonstrations (dqn.demo_weight 1, Hester et al. 2018), kept for
+#   the whole run (train.demo_until 0): with TD loss alone the demonstrations taught what A*'s
+#   driving was worth but not to prefer it;
+# - evaluation at epsilon 0.05 (dqn.eval_epsilon), as in Mnih et al. (2015).
 # fireugv train --config configs/main.yaml --out runs/main_s0 --seed 0
 base: paper.yaml
 dqn:
   n_step: 3
+  eval_epsilon: 0.05
+  demo_weight: 1.0
 train:
   spawn_near_fire: 0.5
   spawn_near_distance: 6.0
   demo_fraction: 0.25
-  demo_until: 150000
+  demo_until: 0
 env:
+  perception:
+    l_prior: -1.4
   reward:
     shaping: geodesic
     gamma: 1.0
     explore: 0.2
+    explore_source: camera

@@ -142,8 +142,9 @@ def test_presets_override_only_what_they_name():
     paper = load_run_config("configs/paper.yaml")
     assert paper == RunConfig()  # the defaults are the paper's
     main = load_run_config("configs/main.yaml")  # base: paper.yaml and the documented deviations
-    assert config_diff(_d(paper), _d(main)) == ["dqn.n_step", "env.reward.explore", "env.reward.gamma", "env.reward.shaping",
-                                                "train.demo_fraction", "train.demo_until", "train.spawn_near_distance",
+    assert config_diff(_d(paper), _d(main)) == ["dqn.demo_weight", "dqn.eval_epsilon", "dqn.n_step", "env.perception.l_prior",
+                                                "env.reward.explore", "env.reward.explore_source", "env.reward.gamma",
+                                                "env.reward.shaping", "train.demo_fraction", "train.spawn_near_distance",
                                                 "train.spawn_near_fire"]  # fmt: skip
     # the ablations are the main config less one part (base: main.yaml)
     assert config_diff(_d(main), _d(load_run_config("configs/no_per.yaml"))) == ["replay.kind"]

@@ -7,7 +7,8 @@ action for the observation just returned (-1 otherwise), and ``demo`` (bool). Th
 those actions instead of its own, and stores the transitions in the replay like any other: Q-learning
 is off-policy, so the agent learns the value of what the expert did, including the fires it reached
 and put out, which its own epsilon-greedy driving rarely does early on (a bootstrap in the spirit of
-Hester et al. 2018, "Deep Q-learning from Demonstrations", without its supervised loss).
+Hester et al. 2018, "Deep Q-learning from Demonstrations"). The trainer flags those transitions in the
+replay (``demo``), so that ``dqn.demo_weight`` can add DQfD's large-margin loss on them.
 
 The A* runs inside the env's worker process, on the env's own belief (the same inputs as the DQN's,
 before cropping), so demonstrations cost no inter-process traffic.

@@ -35,7 +35,7 @@ class HeatGrid:
         self.log_odds = np.full(spec.shape, self.l_prior, dtype=np.float32)
         self._u8 = np.full(spec.shape, self._to_u8(np.float32(self.l_prior)), dtype=np.uint8)
         self.searched = np.zeros(spec.shape, dtype=bool)
-        self.new_searched = 0
+        self.new_searched = self._n_searched = 0
         # per-frame scratch of each cell's largest vote, left all 0 after each update
         self._best = np.zeros(spec.height * spec.width, dtype=np.float32)
         self._samples = np.arange(0.0, cfg.max_range, spec.resolution)  # [m] along see-through rays
@@ -47,7 +47,7 @@ class HeatGrid:
         self.log_odds.fill(self.l_prior)
         self._u8.fill(self._to_u8(np.float32(self.l_prior)))
         self.searched.fill(False)
-        self.new_searched = 0
+        self.new_searched = self._n_searched = 0
 
     def project(self, depth_m: np.ndarray, K: np.ndarray, T_robot_cam: np.ndarray, pose: Pose2):
         """Map-frame 3D points of every pixel: (H, W, 3) [m] (x, y, z) and the camera's (x, y)."""
@@ -124,10 +124,10 @@ class HeatGrid:
             flat[cells] + vote * c.l_hit + (1.0 - vote) * c.l_miss, c.l_min, c.l_max
         )
         self._u8.reshape(-1)[cells] = self._to_u8(flat[cells])
-        searched = self.searched.reshape(-1)
-        fresh = cells[~searched[cells]]
-        self.new_searched = len(np.unique(fresh)) if len(fresh) else 0
-        searched[fresh] = True
+        # cells repeat: count the grid (tens of µs) rather than np.unique the votes (ms when new)
+        self.searched.reshape(-1)[cells] = True
+        total = int(np.count_nonzero(self.searched))
+        self.new_searched, self._n_searched = total - self._n_searched, total
 
     def probability(self) -> np.ndarray:
         """(H, W) float32 fire probability."""
