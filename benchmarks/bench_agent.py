@@ -162,7 +162,7 @@ def synthetic_batch(seed: int, batch: int = 32, discount: float = 0.99, grid: in
     return Batch(grid=g(), velocity=v(), action=rng.integers(5, size=batch),
                  reward=rng.normal(size=batch).astype(np.float32), next_grid=g(), next_velocity=v(),
                  discount=np.full(batch, discount, np.float32), weights=np.ones(batch, np.float32),
-                 indices=np.arange(batch))  # fmt: skip
+                 indices=np.arange(batch), demo=np.zeros(batch, bool))  # fmt: skip
 
 
 def _learner(fields: dict, adam: dict, seed: int):
@@ -247,7 +247,7 @@ r = np.random.default_rng(0)
 g = lambda: r.integers(0, 256, (32, 2, 64, 64), dtype=np.uint8)
 z = np.zeros((32, 2), np.float32)
 b = Batch(g(), z, np.zeros(32, np.int64), np.zeros(32, np.float32), g(), z, np.ones(32, np.float32),
-          np.ones(32, np.float32), np.arange(32))
+          np.ones(32, np.float32), np.arange(32), np.zeros(32, bool))
 DQNLearner(DQNConfig(), LearnerConfig(bf16={bf16})).update(b)
 """
 
