@@ -181,7 +181,7 @@ learner:
   compile: false
   threads: 1
 train:
-  steps: 100000
+  steps: 300000
   seed: 0
   maps: maps/train
   eval_maps: maps/val
