@@ -16,13 +16,13 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 from fireugv.agent.astar import AStarConfig, AStarPolicy
-from fireugv.config import RunConfig, load_config
 from fireugv.env import FireUGVEnv
+from fireugv.train import load_run_config
 
 
 def episode(job: tuple) -> dict:
-    maps, config, seed, search = job
-    env = FireUGVEnv(maps, load_config(config, RunConfig()).env if config else None)
+    maps, env_cfg, seed, search = job
+    env = FireUGVEnv(maps, env_cfg)
     obs, info = env.reset(seed=seed)
     policy, t0 = AStarPolicy(AStarConfig(search=search)), time.perf_counter()
     while True:
@@ -37,7 +37,8 @@ def episode(job: tuple) -> dict:
 
 
 def run(maps="maps/train", episodes=20, config=None, searches=(True,), workers=2) -> list[dict]:
-    jobs = [(maps, config, seed, s) for s in searches for seed in range(episodes)]
+    env_cfg = load_run_config(config).env if config else None  # read once, not per episode
+    jobs = [(maps, env_cfg, seed, s) for s in searches for seed in range(episodes)]
     with ProcessPoolExecutor(workers) as pool:
         return list(pool.map(episode, jobs))
 

@@ -133,33 +133,34 @@ class AStarPolicy:
             and self._moving
         ):
             self.stuck = min(self.stuck + 2, 6)
-            self._bump_ahead(pose)  # where it pushed: a corner, a low edge the LiDAR misses
+            # remember where it pushed (a corner, a low edge the LiDAR misses) as an obstacle
+            ahead = self.cfg.inflate + 0.1
+            self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
+                               self.t + self.cfg.bump_memory))  # fmt: skip
         else:
             self.stuck = max(0, self.stuck - 1)
         self.last_pose = pose
 
     _moving = False
 
-    def _bump_ahead(self, pose) -> None:
-        """Remember the spot just ahead as an obstacle for ``bump_memory`` steps."""
-        ahead = self.cfg.inflate + 0.1
-        self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
-                           self.t + self.cfg.bump_memory))  # fmt: skip
+    def _blocks(self, b: Belief, grid: np.ndarray) -> np.ndarray:
+        """``grid`` (on ``b.spec``) as (h, k, w, k) blocks of the coarse planning grid's cells."""
+        k = max(1, int(round(self.cfg.plan_cell / b.spec.resolution)))
+        h, w = b.spec.height // k, b.spec.width // k
+        return grid[: h * k, : w * k].reshape(h, k, w, k)
 
     def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
         """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
         c, s = self.cfg, b.spec
-        k = max(1, int(round(c.plan_cell / s.resolution)))
-        h, w = s.height // k, s.width // k
-        occ = b.occupancy[: h * k, : w * k].reshape(h, k, w, k)
+        occ = self._blocks(b, b.occupancy)
+        h, k, w, _ = occ.shape
+        spec = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
         blocked = (occ >= c.occupied_u8).any(axis=(1, 3))
         self.bumps = [bp for bp in self.bumps if bp[2] > self.t]
         if self.bumps:
-            spec0 = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
-            rc, inside = spec0.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
+            rc, inside = spec.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
             blocked[rc[inside, 0], rc[inside, 1]] = True
         unknown = ((occ > c.free_u8) & (occ < c.occupied_u8)).all(axis=(1, 3))
-        spec = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
         r = int(math.ceil(c.inflate / spec.resolution))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
@@ -213,15 +214,16 @@ class AStarPolicy:
         c = self.cfg
         if not c.search or b.searched is None:
             return np.zeros_like(known_free)
-        k = max(1, int(round(c.plan_cell / b.spec.resolution)))
-        h, w = known_free.shape
-        fresh = ~b.searched[: h * k, : w * k].reshape(h, k, w, k).any(axis=(1, 3))
-        fresh &= known_free
+        fresh = ~self._blocks(b, b.searched).any(axis=(1, 3)) & known_free
         r = max(1, int(round(c.search_min / spec.resolution / 2)))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         fresh = cv2.morphologyEx(fresh.astype(np.uint8), cv2.MORPH_OPEN, disk).astype(bool)
-        yy, xx = np.ogrid[:h, :w]
-        fresh &= (yy - robot[0]) ** 2 + (xx - robot[1]) ** 2 > (
+        # not the floor round the robot: a disk cleared in its own window, not a grid-wide mask
+        n, (h, w) = int(c.search_skip / spec.resolution), fresh.shape
+        r0, r1 = max(robot[0] - n, 0), min(robot[0] + n + 1, h)
+        c0, c1 = max(robot[1] - n, 0), min(robot[1] + n + 1, w)
+        yy, xx = np.ogrid[r0:r1, c0:c1]
+        fresh[r0:r1, c0:c1] &= (yy - robot[0]) ** 2 + (xx - robot[1]) ** 2 > (
             c.search_skip / spec.resolution
         ) ** 2
         return fresh
