@@ -23,13 +23,19 @@
 # - DQfD's large-margin loss on the demonstrations (dqn.demo_weight 1, Hester et al. 2018), kept for
 #   the whole run (train.demo_until 0): with TD loss alone the demonstrations taught what A*'s
 #   driving was worth but not to prefer it;
-# - evaluation at epsilon 0.05 (dqn.eval_epsilon), as in Mnih et al. (2015).
+# - evaluation at epsilon 0.05 (dqn.eval_epsilon), as in Mnih et al. (2015);
+# session 5 (results/dev_runs/main_dqfd, seed 0 of session 4's main.yaml: 27 collisions per test
+# episode): its greedy policy pushed into walls already mapped in its crop for hundreds of steps:
+# - a forward shield (dqn.shield, fireugv.agent.shield): FORWARD is not allowed while the occupancy
+#   crop shows an obstacle in the robot's path over the next 0.45 m, in acting and in the learner's
+#   target (A*'s front check, read from the observation).
 # fireugv train --config configs/main.yaml --out runs/main_s0 --seed 0
 base: paper.yaml
 dqn:
   n_step: 3
   eval_epsilon: 0.05
   demo_weight: 1.0
+  shield: true
 train:
   spawn_near_fire: 0.5
   spawn_near_distance: 6.0

@@ -7,5 +7,6 @@
 base: main.yaml
 dqn:
   demo_weight: 0.0
+  shield: false     # as it ran (the shield came in session 5)
 train:
   demo_until: 150000

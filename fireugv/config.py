@@ -510,6 +510,16 @@ class DQNConfig:
     DQfD): ``max_a [Q(s, a) + margin (a != a_E)] - Q(s, a_E)``; 0 = TD loss only"""
     demo_margin: float = 0.8
     """[-] the margin by which the demonstrator's action must beat every other (DQfD's 0.8)"""
+    shield: bool = False
+    """forward shield (``fireugv.agent.shield``): FORWARD is not allowed, in acting and in the
+    learner's target, while the occupancy crop shows an obstacle in the robot's path"""
+    shield_ahead: float = 0.45
+    """[m] length of the shielded path, from just outside the robot's body (as A*'s front check)"""
+    shield_half_width: float = 0.27
+    """[m] half width of the shielded path (the robot's radius 0.25 and a margin)"""
+    shield_occupied_u8: int = 140
+    """[0-255] crop value from which a cell blocks: above the grid's even odds (128); the crop is
+    resampled from 0.1 m to 0.125 m cells, which blurs a one-cell wall below A*'s 170"""
 
 
 @dataclass(frozen=True)

@@ -187,7 +187,8 @@ class Trainer:
 
         c = self.cfg
         torch.set_num_threads(max(1, c.learner.threads))
-        self.learner = DQNLearner(c.dqn, c.learner, 5, c.env.observation.size, seed=c.train.seed)
+        self.learner = DQNLearner(c.dqn, c.learner, 5, c.env.observation.size, seed=c.train.seed,
+                                  cell=c.env.observation.cell)  # fmt: skip
         r = c.replay
         self.replay = make_replay(r.kind, r.capacity, n_envs=c.train.n_envs, alpha=r.alpha,
                                   beta0=r.beta0, beta1=r.beta1, beta_steps=r.beta_steps, eps=r.eps,
@@ -284,7 +285,7 @@ class Trainer:
                 grid, vel = obs_to_arrays(obs)
                 eps = self.epsilon(self.step)
                 if self.step < t.learning_starts:
-                    actions = self.rng.integers(5, size=t.n_envs)
+                    actions = self.learner.random_actions(grid, self.rng)
                 else:
                     actions = self.learner.act(grid, vel, eps, self.rng)
                 demo = None

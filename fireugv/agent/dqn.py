@@ -7,6 +7,9 @@ One gradient step on a replay batch:
     loss    mean_i w_i * Huber(Q(s, a_i) - y_i)                     (w_i: PER importance weights, 1 for
                                                                       uniform replay: one code path)
 
+With the forward shield (``dqn.shield``, ``fireugv.agent.shield``) the max and argmax over ``a``
+range over the actions allowed in ``s'``, as acting does in ``s``.
+
 ``discount`` comes from the replay (gamma^n, 0 after a terminal transition), so n-step returns need
 nothing here. Adam, global gradient-norm clipping; the target net is copied every
 ``target_update`` env steps by the trainer. Speed options (``LearnerConfig``) change how the maths
@@ -24,12 +27,14 @@ import torch.nn.functional as F
 
 from ..config import DQNConfig, LearnerConfig
 from .networks import QNetwork
+from .shield import shield_for
 
 
 class DQNLearner:
     def __init__(self, cfg: DQNConfig, speed: LearnerConfig | None = None, n_actions: int = 5,
-                 grid: int = 64, seed: int = 0):  # fmt: skip
+                 grid: int = 64, seed: int = 0, cell: float = 0.125):  # fmt: skip
         self.cfg, self.speed = cfg, speed or LearnerConfig()
+        self.shield = shield_for(cfg, grid, cell)  # None: every action always allowed
         with torch.random.fork_rng():  # seeded initialisation, torch's global stream left as it was
             torch.manual_seed(seed)
             self.net = QNetwork(n_actions, grid, cfg.hidden, cfg.dueling)
@@ -54,10 +59,23 @@ class DQNLearner:
 
     def act(self, grid: np.ndarray, velocity: np.ndarray, epsilon: float,
             rng: np.random.Generator) -> np.ndarray:  # fmt: skip
-        """Epsilon-greedy actions [B] (int64): greedy from the online net, random with ``epsilon``."""
-        greedy = self.q_values(grid, velocity).argmax(axis=1)
+        """Epsilon-greedy actions [B] (int64): greedy from the online net, random with ``epsilon``;
+        with the shield, both among the allowed actions only."""
+        q = self.q_values(grid, velocity)
+        if self.shield is None:
+            greedy = q.argmax(axis=1)
+            explore = rng.random(len(greedy)) < epsilon
+            return np.where(explore, rng.integers(self.net.n_actions, size=len(greedy)), greedy)
+        allowed = self.shield.allowed(grid)
+        greedy = np.where(allowed, q, -np.inf).argmax(axis=1)
         explore = rng.random(len(greedy)) < epsilon
-        return np.where(explore, rng.integers(self.net.n_actions, size=len(greedy)), greedy)
+        return np.where(explore, self.shield.random_actions(allowed, rng), greedy)
+
+    def random_actions(self, grid: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """Uniformly random actions [B] (the warm-up's), among the allowed ones with the shield."""
+        if self.shield is None:
+            return rng.integers(self.net.n_actions, size=len(grid))
+        return self.shield.random_actions(self.shield.allowed(grid), rng)
 
     # ------------------------------------------------------------------ learning
     def update(self, batch) -> dict:
@@ -70,12 +88,15 @@ class DQNLearner:
         r = torch.as_tensor(batch.reward, dtype=torch.float32)
         disc = torch.as_tensor(batch.discount, dtype=torch.float32)
         w = torch.as_tensor(batch.weights, dtype=torch.float32)
+        allowed = (
+            None if self.shield is None else torch.from_numpy(self.shield.allowed(batch.next_grid))
+        )
         with torch.no_grad(), self._autocast():
             q_next = self._target(s2, v2)
-            if c.double:
-                pick = self._net(s2, v2).argmax(dim=1, keepdim=True)
-            else:
-                pick = q_next.argmax(dim=1, keepdim=True)
+            chooser = self._net(s2, v2) if c.double else q_next
+            if allowed is not None:  # the next state's max over the actions the shield allows
+                chooser = chooser.masked_fill(~allowed, -torch.inf)
+            pick = chooser.argmax(dim=1, keepdim=True)
             y = r + disc * q_next.gather(1, pick).squeeze(1)
         with self._autocast():
             q_all = self._net(s, v)
@@ -88,6 +109,10 @@ class DQNLearner:
             # other by ``demo_margin``, so the greedy policy takes it where TD alone leaves ties
             demo = torch.as_tensor(batch.demo)
             lifted = q_all + c.demo_margin * (1.0 - F.one_hot(a, q_all.shape[1]).to(q_all.dtype))
+            if self.shield is not None:  # an action the shield forbids cannot be preferred
+                lifted = lifted.masked_fill(
+                    ~torch.from_numpy(self.shield.allowed(batch.grid)), -torch.inf
+                )
             margin = (lifted.max(dim=1).values - q)[demo].sum() / len(q)
             loss = loss + c.demo_weight * margin
         self.optim.zero_grad(set_to_none=True)

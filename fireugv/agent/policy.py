@@ -16,6 +16,7 @@ from ..config import DQNConfig, RunConfig, from_dict
 from ..errors import ConfigError, FireUGVError
 from .dqn import obs_to_arrays
 from .networks import QNetwork
+from .shield import shield_for
 
 FORMAT = "fireugv-dqn-1"
 
@@ -57,7 +58,8 @@ def build_network(
 
 
 class DQNPolicy:
-    """Greedy (or ``epsilon``-greedy) actions of a trained Q-network from the observation alone."""
+    """Greedy (or ``epsilon``-greedy) actions of a trained Q-network from the observation alone
+    (among those its forward shield allows, when its config has one)."""
 
     name = "dqn"
 
@@ -70,6 +72,8 @@ class DQNPolicy:
         self.net.eval()
         self.epsilon = self.config.dqn.eval_epsilon if epsilon is None else epsilon
         self.rng = np.random.default_rng(seed)
+        obs_cfg = self.config.env.observation
+        self.shield = shield_for(self.config.dqn, obs_cfg.size, obs_cfg.cell)
 
     def reset(self) -> None:
         pass
@@ -79,8 +83,13 @@ class DQNPolicy:
         for name, x in (("occupancy/heat", grid), ("velocity", vel)):
             if not np.all(np.isfinite(x)):
                 raise FireUGVError(f"DQNPolicy: the observation's {name} holds NaN or inf")
+        allowed = None if self.shield is None else self.shield.allowed(grid)
         if self.rng.random() < self.epsilon:
-            return int(self.rng.integers(5))
+            if allowed is None:
+                return int(self.rng.integers(5))
+            return int(self.shield.random_actions(allowed, self.rng)[0])
         with torch.no_grad():
-            q = self.net(torch.from_numpy(grid), torch.from_numpy(vel))
-        return int(q.argmax(dim=1)[0])
+            q = self.net(torch.from_numpy(grid), torch.from_numpy(vel)).numpy()
+        if allowed is not None:
+            q = np.where(allowed, q, -np.inf)
+        return int(q.argmax(axis=1)[0])

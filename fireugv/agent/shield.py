@@ -1,0 +1,55 @@
+"""A forward shield: FORWARD is not allowed while the ego crop shows an obstacle in its path.
+
+The robot's swept path over the next ``ahead`` metres (from just outside its body, ``start``, to
+``start + ahead``, ``half_width`` either side of its centre line) is read from the occupancy crop of
+the observation (``fireugv.observation``: robot at the centre facing the top). A cell at or above
+``occupied_u8`` (the log-odds grid's uint8: 128 = even odds) in that window blocks FORWARD; the
+agent then picks among the other four actions, greedy or at random (Alshiekh et al. 2018, a shield
+applied before the agent's choice). The mask depends on the observation alone, so the learner applies
+the same one to the next state of a replayed transition (its target's max ranges over allowed
+actions only) and a trained policy needs nothing but its observation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..types import Action
+
+
+class ForwardShield:
+    """``allowed(grid)``: bool [B, 5] of the actions allowed in each observation of the batch."""
+
+    def __init__(self, size: int, cell: float, ahead: float = 0.45, half_width: float = 0.27,
+                 start: float = 0.26, occupied_u8: int = 140, n_actions: int = 5):  # fmt: skip
+        centres = (size / 2 - np.arange(size) - 0.5) * cell  # ahead (rows) = left (cols) offsets
+        tol = cell / 2  # a cell whose square reaches into the path counts
+        rows = np.flatnonzero((centres >= start - tol) & (centres <= start + ahead + tol))
+        cols = np.flatnonzero(np.abs(centres) <= half_width + tol)
+        self.rows, self.cols = slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1)
+        self.occupied_u8, self.n_actions = occupied_u8, n_actions
+
+    def forward_blocked(self, occupancy: np.ndarray) -> np.ndarray:
+        """bool [B]: an occupied cell lies in the path ahead, for occupancy crops uint8 [B, G, G]."""
+        window = occupancy[:, self.rows, self.cols]
+        return (window >= self.occupied_u8).any(axis=(1, 2))
+
+    def allowed(self, grid: np.ndarray) -> np.ndarray:
+        """bool [B, |A|] for observation grids uint8 [B, 2, G, G] (channel 0 = occupancy)."""
+        mask = np.ones((len(grid), self.n_actions), dtype=bool)
+        mask[:, int(Action.FORWARD)] = ~self.forward_blocked(grid[:, 0])
+        return mask
+
+    @staticmethod
+    def random_actions(allowed: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """int64 [B]: one allowed action per row, uniformly at random."""
+        u = rng.random(allowed.shape) * allowed  # disallowed actions score 0 and never win
+        return u.argmax(axis=1).astype(np.int64)
+
+
+def shield_for(cfg, size: int, cell: float) -> ForwardShield | None:
+    """The shield of a ``DQNConfig`` (``None`` when ``cfg.shield`` is off)."""
+    if not cfg.shield:
+        return None
+    return ForwardShield(size, cell, cfg.shield_ahead, cfg.shield_half_width,
+                         occupied_u8=cfg.shield_occupied_u8)  # fmt: skip

@@ -1,0 +1,102 @@
+"""The forward shield: which crops block FORWARD, and that acting and the learner's target obey it."""
+
+from __future__ import annotations
+
+import dataclasses
+from types import SimpleNamespace
+
+import numpy as np
+import torch
+
+from fireugv.agent.dqn import DQNLearner
+from fireugv.agent.policy import FORMAT, DQNPolicy
+from fireugv.agent.shield import ForwardShield
+from fireugv.config import DQNConfig, RunConfig, override, to_dict
+from fireugv.types import Action
+
+SHIELDED = dataclasses.replace(DQNConfig(), shield=True)
+
+
+def crop(ahead: float | None = None, left: float = 0.0, value: int = 255) -> np.ndarray:
+    """A free 64 x 0.125 m occupancy crop, with one cell of ``value`` at (ahead, left) metres."""
+    occ = np.zeros((64, 64), np.uint8)
+    if ahead is not None:
+        row, col = int(round(32 - 0.5 - ahead / 0.125)), int(round(32 - 0.5 - left / 0.125))
+        occ[row, col] = value
+    return occ
+
+
+def grids(*occs) -> np.ndarray:
+    return np.stack([np.stack([o, np.zeros_like(o)]) for o in occs])
+
+
+def test_an_obstacle_in_the_path_ahead_blocks_forward_only():
+    s = ForwardShield(64, 0.125)
+    blocked = s.forward_blocked(np.stack([
+        crop(0.4), crop(0.65), crop(0.4, left=0.2), crop(0.4, left=-0.2),  # in the path
+        crop(), crop(1.5), crop(0.4, left=0.6), crop(-0.5),  # clear, far, beside, behind
+        crop(0.4, value=128), crop(0.4, value=120),  # unknown, likelier free
+    ]))  # fmt: skip
+    assert blocked.tolist() == [True] * 4 + [False] * 6
+    allowed = s.allowed(grids(crop(0.4), crop()))
+    assert allowed.tolist() == [[False, True, True, True, True], [True] * 5]
+
+
+def test_random_actions_are_uniform_over_the_allowed_ones():
+    allowed = np.array([[False, True, True, True, True]] * 20000)
+    a = ForwardShield.random_actions(allowed, np.random.default_rng(0))
+    counts = np.bincount(a, minlength=5)
+    assert counts[0] == 0 and np.all(np.abs(counts[1:] / 20000 - 0.25) < 0.02)
+
+
+def _forward_loving(learner: DQNLearner) -> None:
+    """Q = (10, 0, 0, 0, 0) everywhere, in both nets: FORWARD is greedy wherever it is allowed."""
+    for net in (learner.net, learner.target):
+        with torch.no_grad():
+            for p in net.parameters():
+                p.zero_()
+            net.head.bias[0] = 10.0
+
+
+def test_shielded_acting_never_drives_into_a_mapped_obstacle():
+    rng = np.random.default_rng(0)
+    wall, free = grids(*[crop(0.4)] * 200), grids(*[crop()] * 200)
+    v = np.zeros((200, 2), np.float32)
+    on, off = DQNLearner(SHIELDED, seed=0), DQNLearner(DQNConfig(), seed=0)
+    _forward_loving(on), _forward_loving(off)
+    for eps in (0.0, 0.5, 1.0):
+        assert not (on.act(wall, v, eps, rng) == Action.FORWARD).any()
+    assert (on.act(free, v, 0.0, rng) == Action.FORWARD).all()
+    assert (off.act(wall, v, 0.0, rng) == Action.FORWARD).all()
+    assert not (on.random_actions(wall, rng) == Action.FORWARD).any()
+
+
+def test_the_target_maxes_over_the_actions_allowed_in_the_next_state():
+    n = 8
+    batch = SimpleNamespace(
+        grid=grids(*[crop()] * n), velocity=np.zeros((n, 2), np.float32),
+        next_grid=grids(*[crop(0.4)] * (n // 2), *[crop()] * (n // 2)),
+        next_velocity=np.zeros((n, 2), np.float32), action=np.full(n, int(Action.IDLE)),
+        reward=np.zeros(n, np.float32), discount=np.ones(n, np.float32),
+        weights=np.ones(n, np.float32), demo=np.zeros(n, bool),
+    )  # fmt: skip
+    for cfg, expect in ((SHIELDED, [0.0] * 4 + [10.0] * 4), (DQNConfig(), [10.0] * n)):
+        learner = DQNLearner(cfg, seed=0)
+        _forward_loving(learner)
+        td = learner.update(batch)["td_abs"]  # Q(s, IDLE) = 0 before the step: |td| = the target
+        assert np.allclose(td, expect)
+
+
+def test_a_policy_with_a_shielded_config_obeys_it(tmp_path):
+    cfg = override(RunConfig(), {"dqn": {"shield": True, "eval_epsilon": 0.0}})
+    learner = DQNLearner(cfg.dqn, seed=0)
+    _forward_loving(learner)
+    path = tmp_path / "p.pt"
+    torch.save({"format": FORMAT, "net": learner.net.state_dict(), "config": to_dict(cfg),
+                "step": 0, "version": "test", "commit": "test"}, path)  # fmt: skip
+    policy = DQNPolicy(path)
+    obs = {"heat": np.zeros((64, 64), np.uint8), "velocity": np.zeros(2, np.float32)}
+    assert policy.act({**obs, "occupancy": crop()}) == Action.FORWARD
+    assert policy.act({**obs, "occupancy": crop(0.4)}) != Action.FORWARD
+    policy.epsilon = 1.0
+    assert all(policy.act({**obs, "occupancy": crop(0.4)}) != Action.FORWARD for _ in range(100))
