@@ -41,6 +41,7 @@ from fireugv.config import to_dict
 from fireugv.env import with_options
 from fireugv.evaluate import compare, evaluate, summarize, summarize_per_map
 from fireugv.report import seed_curves
+from fireugv.runrecord import trained_steps
 
 SHIPPED = "models/fireugv_dqn.pt"
 ABLATIONS = {"no_per": "uniform replay (no PER)", "no_fusion": "RGB only (no thermal fusion)",
@@ -65,23 +66,21 @@ TARGETS = {"ext_success": ">= 0.92", "nav_success": ">= 0.95", "collisions_per_e
 
 # ---------------------------------------------------------------------- runs
 def runs_in(grid: Path, variant: str, unfinished: bool) -> dict[int, tuple[Path, int]]:
-    """seed -> (best.pt, trained steps) of the runs ``<grid>/<variant>_s<seed>/`` (finished ones
-    unless ``unfinished``)."""
+    """seed -> (best.pt, trained steps) of the runs ``<grid>/<variant>_s<seed>/``, run folders or
+    ones kept by ``keep_runs.py`` (finished ones unless ``unfinished``)."""
     out = {}
     for folder in sorted(grid.glob(f"{variant}_s*")):
         m = re.fullmatch(rf"{re.escape(variant)}_s(\d+)", folder.name)
-        best, last = folder / "best.pt", folder / "checkpoints" / "last.pt"
+        steps = trained_steps(folder) if m else None
+        best = folder / "best.pt"
         if not best.is_file():  # a run without periodic evaluation: its final policy
-            best = last
-        if not m or not best.is_file() or not last.is_file():
+            best = folder / "checkpoints" / "last.pt"
+        if steps is None or not best.is_file():
             continue
-        ck = load_checkpoint(last)
-        if ck["step"] < ck["run_config"].train.steps and not unfinished:
-            print(
-                f"skip {folder}: at {ck['step']} of {ck['run_config'].train.steps} steps (--unfinished)"
-            )
+        if steps[0] < steps[1] and not unfinished:
+            print(f"skip {folder}: at {steps[0]} of {steps[1]} steps (--unfinished)")
             continue
-        out[int(m.group(1))] = (best, int(ck["step"]))
+        out[int(m.group(1))] = (best, steps[0])
     return out
 
 

@@ -69,11 +69,23 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     text = (models / "README.md").read_text()
     assert text.count("| `") == 4  # 2 seeds x (best.pt, final policy)
 
+    # the finished runs kept small for git (no checkpoints) read like the runs themselves
+    kept = tmp_path / "kept"
+    assert (
+        script("keep_runs.py", str(tmp_path / "grid"), "--to", str(kept), monkeypatch=monkeypatch)
+        == 0
+    )
+    for seed in (0, 1):
+        run = kept / "grid" / f"main_s{seed}"
+        assert (run / "best.pt").is_file() and (run / "eval.csv").is_file()
+        assert not (run / "checkpoints").exists()
+        assert json.loads((run / "record.json").read_text())["step"] == 60
+
     out = tmp_path / "results"
     out.mkdir()
     (out / "README.md").write_text("# report\n<!-- main_result.py: tables begin -->\nold\n"
                                    "<!-- main_result.py: tables end -->\nprose\n")  # fmt: skip
-    args = ["--grid", str(tmp_path / "grid"), "--ablations", str(tmp_path / "abl"), "--maps", str(maps),
+    args = ["--grid", str(kept / "grid"), "--ablations", str(tmp_path / "abl"), "--maps", str(maps),
             "--episodes", "2", "--workers", "1", "--out", str(out), "--shipped", str(shipped)]  # fmt: skip
     # the baseline alone first (before the runs end), in the env of the runs' preset: reused after
     assert (
@@ -116,3 +128,42 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     stamp = {p: p.stat().st_mtime_ns for p in (out / "main").glob("*/results.json")}
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
     assert {p: p.stat().st_mtime_ns for p in (out / "main").glob("*/results.json")} == stamp
+
+
+def test_a_record_keeps_only_a_finished_run_and_names_what_is_wrong(tmp_path):
+    import shutil
+
+    import torch
+    from test_train import tiny_config
+
+    from fireugv.errors import FireUGVError
+    from fireugv.runrecord import keep, trained_steps
+    from fireugv.train import Trainer
+
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    run = tmp_path / "run"
+    Trainer(
+        tiny_config(str(maps), steps=80, eval_every=80, eval_episodes=1), run, progress=False
+    ).run()
+    assert trained_steps(run) == (80, 80)
+    rec = keep(run, tmp_path / "kept")
+    assert trained_steps(rec) == (80, 80)
+    assert sorted(p.name for p in rec.iterdir()) == ["best.pt", "config.yaml", "eval.csv",
+        "learning_curve.png", "meta.json", "record.json", "train.csv"]  # fmt: skip
+    assert keep(run, rec) == rec  # a record is refreshed in place
+    (tmp_path / "busy").mkdir()
+    (tmp_path / "busy" / "notes.txt").write_text("mine")
+    with pytest.raises(FireUGVError, match="notes.txt, which no record holds"):
+        keep(run, tmp_path / "busy")
+    short = tmp_path / "short"
+    shutil.copytree(run, short)
+    ck = torch.load(short / "checkpoints" / "last.pt", weights_only=True)
+    torch.save({**ck, "step": 40}, short / "checkpoints" / "last.pt")
+    with pytest.raises(FireUGVError, match="trained to 40 of its 80 steps"):
+        keep(short, tmp_path / "k2")
+    (rec / "record.json").write_text("{}")
+    with pytest.raises(FireUGVError, match="record.json: not a run record"):
+        trained_steps(rec)
+    assert trained_steps(tmp_path / "maps") is None

@@ -100,3 +100,21 @@ def test_a_policy_with_a_shielded_config_obeys_it(tmp_path):
     assert policy.act({**obs, "occupancy": crop(0.4)}) != Action.FORWARD
     policy.epsilon = 1.0
     assert all(policy.act({**obs, "occupancy": crop(0.4)}) != Action.FORWARD for _ in range(100))
+
+
+def test_the_margin_loss_stays_non_negative_where_the_demonstrator_drove_into_a_blocked_crop():
+    """A* reads the full-resolution map, the shield the crop: they can disagree. Where A* drove
+    FORWARD in a crop the shield blocks, the margin term must not go negative (it would then push
+    Q(s, FORWARD) up without bound)."""
+    n = 16
+    batch = SimpleNamespace(
+        grid=grids(*[crop(0.4)] * n), velocity=np.zeros((n, 2), np.float32),
+        next_grid=grids(*[crop()] * n), next_velocity=np.zeros((n, 2), np.float32),
+        action=np.full(n, int(Action.FORWARD)), reward=np.zeros(n, np.float32),
+        discount=np.zeros(n, np.float32), weights=np.ones(n, np.float32), demo=np.ones(n, bool),
+    )  # fmt: skip
+    learner = DQNLearner(dataclasses.replace(SHIELDED, demo_weight=1.0, lr=1e-3), seed=0)
+    margins = [learner.update(batch)["margin"] for _ in range(30)]
+    assert min(margins) >= 0.0
+    q = learner.q_values(batch.grid, batch.velocity)
+    assert np.abs(q).max() < 5.0

@@ -109,10 +109,6 @@ class DQNLearner:
             # other by ``demo_margin``, so the greedy policy takes it where TD alone leaves ties
             demo = torch.as_tensor(batch.demo)
             lifted = q_all + c.demo_margin * (1.0 - F.one_hot(a, q_all.shape[1]).to(q_all.dtype))
-            if self.shield is not None:  # an action the shield forbids cannot be preferred
-                lifted = lifted.masked_fill(
-                    ~torch.from_numpy(self.shield.allowed(batch.grid)), -torch.inf
-                )
             margin = (lifted.max(dim=1).values - q)[demo].sum() / len(q)
             loss = loss + c.demo_weight * margin
         self.optim.zero_grad(set_to_none=True)

@@ -1,0 +1,51 @@
+"""Keep every finished run of a ``fireugv ablate`` grid in git: ``results/runs/<grid>/<run>/``.
+
+    python experiments/keep_runs.py runs/main [runs/ablations ...] [--to results/runs]
+
+A run's checkpoints (the learner and its replay, over 400 MB) stay out of git, so on machines where
+each session starts from a fresh clone a run lasts one session. This copies each finished run's
+config, logs, learning curve and ``best.pt`` (about 5 MB; ``fireugv.runrecord``) to
+``--to/<grid folder name>/<run>/``, which ``main_result.py --grid`` and ``ship_policy.py --grid``
+read like the run folder, so seeds trained in different sessions add up. Runs short of their budget
+are listed and left alone (they resume from their checkpoints while those last).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from fireugv.errors import FireUGVError
+from fireugv.runrecord import keep, trained_steps
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("grids", nargs="+", help="fireugv ablate output folders")
+    ap.add_argument("--to", default="results/runs")
+    args = ap.parse_args()
+    kept = 0
+    for grid in map(Path, args.grids):
+        for run in sorted(p for p in grid.iterdir() if p.is_dir()) if grid.is_dir() else []:
+            steps = trained_steps(run)
+            if steps is None or (run / "record.json").is_file():
+                continue
+            if steps[0] < steps[1]:
+                print(f"skip {run}: at {steps[0]} of {steps[1]} steps")
+                continue
+            try:
+                dest = keep(run, Path(args.to) / grid.name / run.name)
+            except FireUGVError as e:
+                print(f"skip {run}: {e}")
+                continue
+            print(f"kept {run} -> {dest}")
+            kept += 1
+    if not kept:
+        print(f"no finished runs in {', '.join(args.grids)}")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,72 @@
+"""A finished run kept small enough for git, and the trained steps of a run folder or a kept one.
+
+A ``fireugv train`` run folder holds ``checkpoints/`` (the learner, its optimizer and the replay:
+over 400 MB at the paper's 50k capacity), which stays out of git; on a machine where each session
+starts from a fresh clone the run is gone with it. ``keep(run, dest)`` copies what the experiment
+scripts read from a finished run (its config, logs, learning curve and ``best.pt``, the policy its
+periodic evaluation on maps/val chose) and writes ``record.json`` with the steps it was trained to
+and its budget, so that ``experiments/main_result.py`` and ``ship_policy.py`` read it like the run.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+from .errors import FireUGVError
+
+KEPT = ("config.yaml", "meta.json", "ablate.json", "train.csv", "eval.csv", "learning_curve.png",
+        "best.pt")  # fmt: skip
+RECORD = "record.json"
+
+
+def trained_steps(folder: str | Path) -> tuple[int, int] | None:
+    """(steps trained, budget) of a run folder (its ``checkpoints/last.pt``) or of a kept run (its
+    ``record.json``); ``None`` for a folder that is neither."""
+    from .agent.policy import load_checkpoint
+
+    folder = Path(folder)
+    last, record = folder / "checkpoints" / "last.pt", folder / RECORD
+    if last.is_file():
+        ck = load_checkpoint(last)
+        return int(ck["step"]), int(ck["run_config"].train.steps)
+    if record.is_file():
+        try:
+            r = json.loads(record.read_text())
+            return int(r["step"]), int(r["budget"])
+        except (ValueError, KeyError, TypeError) as e:
+            raise FireUGVError(f"{record}: not a run record ({type(e).__name__}: {e})") from e
+    return None
+
+
+def keep(run: str | Path, dest: str | Path) -> Path:
+    """Copy the finished run folder ``run`` to ``dest`` without its checkpoints; returns ``dest``.
+
+    Refuses a run short of its budget (it can still be resumed from its checkpoints, which a record
+    cannot) and a ``dest`` that holds anything but an earlier record of a run.
+    """
+    run, dest = Path(run), Path(dest)
+    steps = trained_steps(run) if (run / "checkpoints" / "last.pt").is_file() else None
+    if steps is None:
+        raise FireUGVError(f"{run}: no checkpoints/last.pt: not a run folder of fireugv train")
+    step, budget = steps
+    if step < budget:
+        raise FireUGVError(f"{run}: trained to {step} of its {budget} steps: finish it first")
+    if not (run / "best.pt").is_file():
+        raise FireUGVError(
+            f"{run}: no best.pt (a run without periodic evaluation): nothing to keep"
+        )
+    if dest.exists():
+        foreign = sorted(p.name for p in dest.iterdir() if p.name not in (*KEPT, RECORD))
+        if foreign:
+            raise FireUGVError(f"{dest}: holds {', '.join(foreign)}, which no record holds: not "
+                               "overwriting it")  # fmt: skip
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in KEPT:
+        if (run / name).is_file():
+            shutil.copy2(run / name, dest / name)
+    (dest / RECORD).write_text(
+        json.dumps({"step": step, "budget": budget, "from": str(run), "kept": list(KEPT)}, indent=1)
+    )
+    return dest
