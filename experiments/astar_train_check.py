@@ -1,53 +1,83 @@
 """A quick check of the A* baseline on the train maps while it is being tuned (never on maps/test).
 
     python experiments/astar_train_check.py [--episodes 20] [--maps maps/train]
-        [--config configs/main.yaml] [--compare-search] [--workers 2]
+        [--config configs/main.yaml] [--compare-search] [--variant FIELD=VALUE[,FIELD=VALUE]]...
+        [--workers 2]
 
 One episode per seed 0..N-1 (map drawn by the env from the seed), 500 steps at most, in the env of
-``--config``; prints one Markdown row per episode and the totals. ``--compare-search`` runs the same
-episodes twice, with and without the search goals (floor the camera has not looked at), and prints
-both totals.
+``--config``; prints one Markdown row per episode and the totals per A* variant, with how the
+baseline spent its steps (``drive``: FORWARD, ``turn``: turning on the spot). The variants: the
+defaults (``AStarConfig()``), ``--compare-search`` adds the defaults without the search goals (floor
+the camera has not looked at), and each ``--variant`` the defaults with those ``AStarConfig`` fields
+changed (``--variant lookahead=1.2,aim_tol=0.6``); every variant runs the same episodes.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 from fireugv.agent.astar import AStarConfig, AStarPolicy
 from fireugv.env import FireUGVEnv
 from fireugv.train import load_run_config
+from fireugv.types import Action
+
+
+def parse_variant(text: str) -> dict:
+    """``"a=1,b=true"`` -> ``{"a": 1.0, "b": True}``, each field checked against ``AStarConfig``."""
+    fields = {f.name: f.type for f in dataclasses.fields(AStarConfig)}
+    out = {}
+    for item in filter(None, text.split(",")):
+        key, sep, value = item.partition("=")
+        if not sep or key not in fields:
+            raise SystemExit(f"--variant {text}: {item!r} is not FIELD=VALUE of AStarConfig "
+                             f"({', '.join(fields)})")  # fmt: skip
+        if fields[key] in (bool, "bool"):
+            out[key] = value.lower() in ("1", "true", "yes", "on")
+        elif fields[key] in (int, "int"):
+            out[key] = int(value)
+        else:
+            out[key] = float(value)
+    return out
 
 
 def episode(job: tuple) -> dict:
-    maps, env_cfg, seed, search = job
+    maps, env_cfg, seed, name, fields = job
     env = FireUGVEnv(maps, env_cfg)
     obs, info = env.reset(seed=seed)
-    policy, t0 = AStarPolicy(AStarConfig(search=search)), time.perf_counter()
+    policy, t0 = AStarPolicy(AStarConfig(**fields)), time.perf_counter()
+    drive = turn = 0
     while True:
-        obs, _, terminated, truncated, info = env.step(policy.act(obs, env.belief()))
+        a = policy.act(obs, env.belief())
+        drive += a == Action.FORWARD
+        turn += a in (Action.TURN_LEFT, Action.TURN_RIGHT)
+        obs, _, terminated, truncated, info = env.step(a)
         if terminated or truncated:
             break
     env.close()
-    return {"search": search, "seed": seed, "map": info["map"], "fires": info["fires"],
+    return {"variant": name, "seed": seed, "map": info["map"], "fires": info["fires"],
             "extinguished": info["extinguished"], "all_out": terminated, "reached_fire": info["reached_fire"],
-            "collisions": info["collisions"], "steps": info["step"],
+            "collisions": info["collisions"], "steps": info["step"], "drive": int(drive), "turn": int(turn),
             "ms_per_step": 1e3 * (time.perf_counter() - t0) / info["step"]}  # fmt: skip
 
 
-def run(maps="maps/train", episodes=20, config=None, searches=(True,), workers=2) -> list[dict]:
+def run(maps="maps/train", episodes=20, config=None, variants=None, workers=2) -> list[dict]:
+    """Rows of every variant (name -> AStarConfig fields; default: the defaults) on seeds 0..N-1."""
     env_cfg = load_run_config(config).env if config else None  # read once, not per episode
-    jobs = [(maps, env_cfg, seed, s) for s in searches for seed in range(episodes)]
+    variants = variants or {"default": {}}
+    jobs = [(maps, env_cfg, seed, n, f) for n, f in variants.items() for seed in range(episodes)]
     with ProcessPoolExecutor(workers) as pool:
         return list(pool.map(episode, jobs))
 
 
 def totals(rows: list[dict]) -> str:
-    n = len(rows)
+    n, steps = len(rows), sum(r["steps"] for r in rows)
     return (f"navigation success {sum(r['reached_fire'] for r in rows)}/{n}, all fires out "
             f"{sum(r['all_out'] for r in rows)}/{n}, fires extinguished {sum(r['extinguished'] for r in rows)}/"
-            f"{sum(r['fires'] for r in rows)}, collisions per episode {sum(r['collisions'] for r in rows) / n:.2f}")  # fmt: skip
+            f"{sum(r['fires'] for r in rows)}, collisions per episode {sum(r['collisions'] for r in rows) / n:.2f}, "
+            f"steps driving {sum(r['drive'] for r in rows) / steps:.0%}, turning {sum(r['turn'] for r in rows) / steps:.0%}")  # fmt: skip
 
 
 def main() -> None:
@@ -58,12 +88,17 @@ def main() -> None:
         "--config", default="configs/main.yaml", help="env of this preset ('' = defaults)"
     )
     ap.add_argument("--compare-search", action="store_true")
+    ap.add_argument("--variant", action="append", default=[], help="FIELD=VALUE[,FIELD=VALUE]")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     if "test" in args.maps or "holdout" in args.maps:
         raise SystemExit(f"{args.maps}: tuning runs on maps/train or maps/val only")
-    searches = (False, True) if args.compare_search else (True,)
-    rows = run(args.maps, args.episodes, args.config, searches, args.workers)
+    variants = {"default": {}}
+    if args.compare_search:
+        variants["search=false"] = {"search": False}
+    for v in args.variant:
+        variants[v] = parse_variant(v)
+    rows = run(args.maps, args.episodes, args.config, variants, args.workers)
     keys = list(rows[0])
     print("| " + " | ".join(keys) + " |\n|" + "---|" * len(keys))
     for r in rows:
@@ -73,10 +108,8 @@ def main() -> None:
             + " |"
         )
     print()
-    for s in searches:
-        print(
-            f"search goals {'on' if s else 'off'}: " + totals([r for r in rows if r["search"] == s])
-        )
+    for name in variants:
+        print(f"{name}: " + totals([r for r in rows if r["variant"] == name]))
 
 
 if __name__ == "__main__":

@@ -1,9 +1,10 @@
 """The paper's experiments on maps/test: the main result (Table 1), the ablations and robustness.
 
-    python experiments/main_result.py [--grid runs/main] [--ablations runs/ablations]
+    python experiments/main_result.py [--grid results/runs/main] [--ablations results/runs/ablations]
                                       [--episodes 50] [--out results] [--unfinished]
 
-The runs come from ``fireugv ablate`` (see ``experiments/README.md`` for the commands):
+The runs come from ``fireugv ablate``, read from its folders or from their finished runs kept in git
+by ``keep_runs.py`` (see ``experiments/README.md`` for the commands):
 
 1. **Main result.** Every run of ``configs/main.yaml`` in ``--grid`` (``main_s<seed>/``) is evaluated
    with its ``best.pt`` (kept by the periodic evaluation on maps/val, never maps/test) on maps/test,
@@ -176,10 +177,14 @@ def tests_line(t: dict) -> str:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
-        "--grid", default="runs/main", help="fireugv ablate folder of configs/main.yaml"
+        "--grid",
+        default="results/runs/main",
+        help="runs of configs/main.yaml: a fireugv ablate folder, or its runs kept by keep_runs.py",
     )
     ap.add_argument(
-        "--ablations", default="runs/ablations", help="fireugv ablate folder of the ablations"
+        "--ablations",
+        default="results/runs/ablations",
+        help="runs of the ablations: a fireugv ablate folder, or its runs kept by keep_runs.py",
     )
     ap.add_argument("--maps", default="maps/test")
     ap.add_argument("--episodes", type=int, default=50)

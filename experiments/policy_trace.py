@@ -1,13 +1,14 @@
 """What a checkpoint's greedy policy does: per episode, its action counts and reward terms.
 
     python experiments/policy_trace.py runs/main/main_s0/best.pt [--maps maps/val] [--episodes 4]
-                                       [--curriculum] [--seed 1000]
+                                       [--curriculum] [--seed 1000] [--shield]
 
 Runs the policy in the env it was trained in (``--curriculum``: with the run's near-fire training
 spawns) and prints one line per episode: map, steps, return, how often each action was taken,
 whether it reached a fire, fires put out, collisions, and the sum of each reward term. This is how
 the failure cases in ``results/README.md`` and ``results/dev_runs/`` were read (standing still,
-left-right dithering, spraying in place).
+left-right dithering, spraying in place). ``--shield`` puts the forward shield
+(``fireugv.agent.shield``) on a policy trained without one, to see what the shield alone changes.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import gymnasium as gym
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.policy import DQNPolicy
+from fireugv.agent.shield import ForwardShield
 from fireugv.train import training_env_config
 from fireugv.types import Action
 
@@ -30,8 +32,14 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=4)
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--curriculum", action="store_true", help="the run's near-fire training spawns")
+    ap.add_argument(
+        "--shield", action="store_true", help="the forward shield on, whatever its config"
+    )
     args = ap.parse_args()
     pol = DQNPolicy(args.policy)
+    if args.shield:
+        obs_cfg = pol.config.env.observation
+        pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell)
     cfg = training_env_config(pol.config) if args.curriculum else pol.config.env
     env = gym.make("FireUGV-v0", maps=args.maps, config=cfg)
     for ep in range(args.episodes):

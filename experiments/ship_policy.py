@@ -1,9 +1,10 @@
 """Choose the policy to ship on maps/val (never maps/test) and copy it into ``models/``.
 
-    python experiments/ship_policy.py [--grid runs/main] [--episodes 30] [--out models]
+    python experiments/ship_policy.py [--grid results/runs/main] [--episodes 30] [--out models]
 
 Candidates: every ``main_s<seed>/best.pt`` in ``--grid`` (each already the best of its run's periodic
-evaluations on maps/val) and each run's final policy (``checkpoints/last.pt``). Each is evaluated on
+evaluations on maps/val) and each run's final policy (``checkpoints/last.pt``, in a run folder; a run
+kept by ``keep_runs.py`` has ``best.pt`` only). Each is evaluated on
 maps/val, episodes with seeds 200000 .. 200000 + N - 1 (not the periodic evaluation's 100000.., so the
 choice is not made on the episodes that picked ``best.pt``), and ranked by extinguishing success, then
 navigation success, then mean TTE with failures at the limit (lower is better), then return. The winner goes to
@@ -39,7 +40,8 @@ def candidates(grid: Path) -> list[Path]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--grid", default="runs/main")
+    ap.add_argument("--grid", default="results/runs/main",
+                    help="runs of configs/main.yaml: a fireugv ablate folder or its kept runs")  # fmt: skip
     ap.add_argument("--maps", default="maps/val")
     ap.add_argument("--episodes", type=int, default=30)
     ap.add_argument("--workers", type=int, default=2)

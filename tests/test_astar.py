@@ -148,3 +148,30 @@ def test_explores_floor_the_camera_has_not_looked_at_not_specks():
     pol = AStarPolicy(AStarConfig(search=False))
     pol.act(None, Belief(occ, heat, SPEC, pose, searched))
     assert pol.goal is None, "search off: LiDAR frontiers only"
+
+
+def test_aims_at_the_farthest_path_point_in_sight_not_round_a_corner():
+    """A zig-zag path in the open: the aim point is far along it (no turn for each zig); round a
+    wall's end: the aim stops at the last point the straight line reaches without clipping it."""
+    pol = AStarPolicy()
+    b = belief(Pose2(0, 0, 0))
+    pol._plan(b, None)  # only to set the planning grid the sight lines are checked on
+    zigzag = [(0.1 * i, 0.1 * (i % 2)) for i in range(1, 40)]
+    pol.path = list(zigzag)
+    x, _ = pol._in_sight(b.pose)
+    assert 1.6 <= x <= 1.8  # as far as ``sight`` allows: 2.5 m of zig-zag (0.14 m per 0.1 m)
+    # a wall from y = -3 up to y = 0.5 at x = 1: the path goes up past its end and back down
+    occ = b.occupancy.copy()
+    xs, ys = SPEC.cell_centers()
+    occ[np.ix_((ys > -3) & (ys < 0.5), (xs > 0.95) & (xs < 1.05))] = 255
+    walled = Belief(occ, b.heat, SPEC, b.pose)
+    pol._plan(walled, None)
+    pol.path = [(0.5, 0.1 * i) for i in range(1, 10)] + [(0.5 + 0.1 * i, 0.9) for i in range(1, 15)]
+    pol.path += [(2.0, 0.9 - 0.1 * i) for i in range(1, 10)]
+    target = pol._in_sight(b.pose)
+    assert target is not None and target[1] >= 0.8  # up by the wall, not through it
+    blocked, spec = pol._sight_grid
+    line = np.linspace([0.0, 0.0], target, 60)
+    rc, _ = spec.world_to_cell(line)
+    assert not blocked[rc[:, 0], rc[:, 1]][3:].any()
+    assert pol.cfg.sight > 0 and AStarPolicy(AStarConfig(sight=0.0)).cfg.sight == 0.0

@@ -10,8 +10,9 @@ cropping), each step:
 2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
    radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
    steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
-3. act: spray when the goal is a fire within reach and ahead; else turn toward a look-ahead point
-   of the path, or drive forward when facing it; after a collision, turn away first.
+3. act: spray when the goal is a fire within reach and ahead; else turn toward the farthest point
+   of the path (within 2.5 m of it) that a straight line reaches through the inflated grid, or
+   drive forward when facing it; after a collision, turn away first.
 """
 
 from __future__ import annotations
@@ -52,7 +53,11 @@ class AStarConfig:
     aim_tol: float = math.radians(25)
     """[rad] drive forward when the look-ahead point is within this bearing, else turn"""
     lookahead: float = 0.6
-    """[m] look-ahead distance along the path"""
+    """[m] look-ahead distance along the path (without ``sight``, or when no point is in sight)"""
+    sight: float = 2.5
+    """[m] aim at the farthest path point within this path length that a straight line reaches
+    through the inflated planning grid (0 = the fixed look-ahead point): a grid path's zig-zags
+    and the small changes between replans then stop costing a turn on the spot each"""
     replan_every: int = 4
     """[steps] replan at least this often"""
     bump_memory: int = 80
@@ -82,6 +87,7 @@ class AStarPolicy:
 
     def reset(self) -> None:
         self.path: list[tuple[float, float]] = []
+        self._sight_grid = None
         self.goal: tuple[float, float] | None = None
         self.goal_is_fire = False
         self.age = 0
@@ -207,6 +213,7 @@ class AStarPolicy:
         )
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
+        self._sight_grid = (blocked, spec)  # what the path was planned around, for ``_in_sight``
 
     def _unsearched(self, b: Belief, known_free: np.ndarray, spec: GridSpec, robot) -> np.ndarray:
         """Known-free planning cells the camera has not looked at, specks and the robot's own
@@ -259,11 +266,13 @@ class AStarPolicy:
         if not self.path:
             self._moving = False
             return int(Action.TURN_LEFT)  # nothing to go to: look around
-        target = self.path[-1]
-        for p in self.path:
-            if math.hypot(p[0] - pose.x, p[1] - pose.y) >= c.lookahead:
-                target = p
-                break
+        target = self._in_sight(pose) if c.sight > 0 else None
+        if target is None:
+            target = self.path[-1]
+            for p in self.path:
+                if math.hypot(p[0] - pose.x, p[1] - pose.y) >= c.lookahead:
+                    target = p
+                    break
         bearing = wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw)
         if self.escape and not self._front_blocked(belief):
             # front clear: one step forward before aiming again
@@ -286,6 +295,27 @@ class AStarPolicy:
         self.escape, self.escape_steps = 0, 0
         self._moving = True
         return int(Action.FORWARD)
+
+    def _in_sight(self, pose):
+        """The farthest point of the path, within ``sight`` metres along it, that a straight line
+        from the robot reaches without crossing a blocked (inflated) planning cell; None if none."""
+        if self._sight_grid is None:
+            return None
+        blocked, spec = self._sight_grid
+        pts = np.array(self.path)
+        along = np.cumsum(np.hypot(*np.diff(np.vstack([[pose.x, pose.y], pts]), axis=0).T))
+        pts = pts[along <= max(self.cfg.sight, along[0])]
+        n = max(2, int(math.ceil(self.cfg.sight / (spec.resolution / 2))))
+        u = np.linspace(0.0, 1.0, n)[None, :, None]
+        start = np.array([pose.x, pose.y])
+        samples = start + u * (pts[:, None, :] - start)  # [points, n, 2] along each sight line
+        rc, inside = spec.world_to_cell(samples.reshape(-1, 2))
+        hit = np.ones(len(rc), dtype=bool)  # off the grid counts as blocked
+        hit[inside] = blocked[rc[inside, 0], rc[inside, 1]]
+        (sr, sc), _ = spec.world_to_cell(start)
+        hit &= (rc[:, 0] != sr) | (rc[:, 1] != sc)  # the robot's own cell never blocks its view
+        clear = np.flatnonzero(~hit.reshape(len(pts), n).any(axis=1))
+        return tuple(pts[clear[-1]]) if len(clear) else None
 
     def _front_blocked(self, b: Belief, ahead: float = 0.45, half_width: float = 0.27) -> bool:
         """True if an occupied cell lies in the robot's swept path over the next ``ahead`` metres."""
