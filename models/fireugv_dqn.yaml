@@ -1,4 +1,4 @@
-# the config runs/main/main_s0/best.pt was trained with (fireugv train --config this file reproduces it)
+# the config results/runs/main/main_s0/best.pt was trained with (fireugv train --config this file reproduces it)
 env:
   sim:
     physics:
@@ -132,6 +132,7 @@ env:
     l_miss: -0.6
     l_min: -2.0
     l_max: 4.0
+    l_prior: -1.4
   observation:
     size: 64
     cell: 0.125
@@ -144,6 +145,7 @@ env:
     step: -0.1
     collision: -1.0
     explore: 0.2
+    explore_source: camera
     shaping: geodesic
     gamma: 1.0
   max_steps: 500
@@ -163,7 +165,13 @@ dqn:
   eps_start: 1.0
   eps_end: 0.1
   eps_steps: 200000
-  eval_epsilon: 0.0
+  eval_epsilon: 0.05
+  demo_weight: 1.0
+  demo_margin: 0.8
+  shield: true
+  shield_ahead: 0.45
+  shield_half_width: 0.27
+  shield_occupied_u8: 140
 replay:
   kind: per
   capacity: 50000
@@ -185,7 +193,7 @@ train:
   spawn_near_fire: 0.5
   spawn_near_distance: 6.0
   demo_fraction: 0.25
-  demo_until: 150000
+  demo_until: 0
   n_envs: 2
   learning_starts: 5000
   train_freq: 4
