@@ -28,7 +28,12 @@
 # episode): its greedy policy pushed into walls already mapped in its crop for hundreds of steps:
 # - a forward shield (dqn.shield, fireugv.agent.shield): FORWARD is not allowed while the occupancy
 #   crop shows an obstacle in the robot's path over the next 0.45 m, in acting and in the learner's
-#   target (A*'s front check, read from the observation).
+#   target (A*'s front check, read from the observation);
+# - the shielded path starts at the robot's centre (dqn.shield_start 0), not just outside its body:
+#   seed 0 (results/runs/main/main_s0) still pushed for up to 365 steps into doors and walls its
+#   shield window read as free, wedged in gaps whose edges sat beside its front half
+#   (experiments/collision_probe.py); acting with the window from the centre, its 4 maps/val
+#   episodes with the most collisions had 0 collision steps instead of 365, 92, 68 and 19.
 # fireugv train --config configs/main.yaml --out runs/main_s0 --seed 0
 base: paper.yaml
 dqn:
@@ -36,6 +41,7 @@ dqn:
   eval_epsilon: 0.05
   demo_weight: 1.0
   shield: true
+  shield_start: 0.0
 train:
   spawn_near_fire: 0.5
   spawn_near_distance: 6.0

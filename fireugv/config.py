@@ -513,8 +513,12 @@ class DQNConfig:
     shield: bool = False
     """forward shield (``fireugv.agent.shield``): FORWARD is not allowed, in acting and in the
     learner's target, while the occupancy crop shows an obstacle in the robot's path"""
+    shield_start: float = 0.26
+    """[m] where the shielded path starts, ahead of the robot's centre: 0.26 = just outside its
+    body (as A*'s front check); 0 also catches what its front half touches (a doorway narrower
+    than the robot, whose edges sit beside it)"""
     shield_ahead: float = 0.45
-    """[m] length of the shielded path, from just outside the robot's body (as A*'s front check)"""
+    """[m] how far the shielded path reaches beyond the robot's body (0.26 m from its centre)"""
     shield_half_width: float = 0.27
     """[m] half width of the shielded path (the robot's radius 0.25 and a margin)"""
     shield_occupied_u8: int = 140

@@ -118,3 +118,16 @@ def test_the_margin_loss_stays_non_negative_where_the_demonstrator_drove_into_a_
     assert min(margins) >= 0.0
     q = learner.q_values(batch.grid, batch.velocity)
     assert np.abs(q).max() < 5.0
+
+
+def test_a_path_from_the_centre_catches_a_gap_narrower_than_the_robot():
+    """Doorway edges 0.22 m either side, level with the robot's front half: outside a path that
+    starts beyond its body, inside one that starts at its centre."""
+    occ = np.maximum(crop(0.06, left=0.22), crop(0.06, left=-0.22))
+    assert not ForwardShield(64, 0.125).forward_blocked(occ[None])[0]
+    assert ForwardShield(64, 0.125, start=0.0).forward_blocked(occ[None])[0]
+    assert not ForwardShield(64, 0.125, start=0.0).forward_blocked(crop(-0.2)[None])[0]  # behind
+    cfg = dataclasses.replace(SHIELDED, shield_start=0.0)
+    learner = DQNLearner(cfg, seed=0)
+    assert learner.shield.rows == slice(26, 33)  # from the centre row, as far ahead as before
+    assert ForwardShield(64, 0.125).rows == slice(26, 30)

@@ -142,7 +142,7 @@ def test_presets_override_only_what_they_name():
     paper = load_run_config("configs/paper.yaml")
     assert paper == RunConfig()  # the defaults are the paper's
     main = load_run_config("configs/main.yaml")  # base: paper.yaml and the documented deviations
-    assert config_diff(_d(paper), _d(main)) == ["dqn.demo_weight", "dqn.eval_epsilon", "dqn.n_step", "dqn.shield", "env.perception.l_prior",
+    assert config_diff(_d(paper), _d(main)) == ["dqn.demo_weight", "dqn.eval_epsilon", "dqn.n_step", "dqn.shield", "dqn.shield_start", "env.perception.l_prior",
                                                 "env.reward.explore", "env.reward.explore_source", "env.reward.gamma",
                                                 "env.reward.shaping", "train.demo_fraction", "train.spawn_near_distance",
                                                 "train.spawn_near_fire"]  # fmt: skip

@@ -1,7 +1,8 @@
 """A forward shield: FORWARD is not allowed while the ego crop shows an obstacle in its path.
 
-The robot's swept path over the next ``ahead`` metres (from just outside its body, ``start``, to
-``start + ahead``, ``half_width`` either side of its centre line) is read from the occupancy crop of
+The robot's swept path over the next ``ahead`` metres beyond its body (from ``start`` ahead of its
+centre, by default just outside its body, to 0.26 m + ``ahead``; ``half_width`` either side of its
+centre line) is read from the occupancy crop of
 the observation (``fireugv.observation``: robot at the centre facing the top). A cell at or above
 ``occupied_u8`` (the log-odds grid's uint8: 128 = even odds) in that window blocks FORWARD; the
 agent then picks among the other four actions, greedy or at random (Alshiekh et al. 2018, a shield
@@ -16,15 +17,18 @@ import numpy as np
 
 from ..types import Action
 
+BODY = 0.26  # [m] just outside the robot's body (radius 0.25), where A*'s front check starts
+
 
 class ForwardShield:
     """``allowed(grid)``: bool [B, 5] of the actions allowed in each observation of the batch."""
 
     def __init__(self, size: int, cell: float, ahead: float = 0.45, half_width: float = 0.27,
-                 start: float = 0.26, occupied_u8: int = 140, n_actions: int = 5):  # fmt: skip
+                 start: float = BODY, occupied_u8: int = 140, n_actions: int = 5):  # fmt: skip
         centres = (size / 2 - np.arange(size) - 0.5) * cell  # ahead (rows) = left (cols) offsets
         tol = cell / 2  # a cell whose square reaches into the path counts
-        rows = np.flatnonzero((centres >= start - tol) & (centres <= start + ahead + tol))
+        reach = BODY + ahead  # the path's far end does not move with ``start``
+        rows = np.flatnonzero((centres >= start - tol) & (centres <= reach + tol))
         cols = np.flatnonzero(np.abs(centres) <= half_width + tol)
         self.rows, self.cols = slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1)
         self.occupied_u8, self.n_actions = occupied_u8, n_actions
@@ -51,5 +55,5 @@ def shield_for(cfg, size: int, cell: float) -> ForwardShield | None:
     """The shield of a ``DQNConfig`` (``None`` when ``cfg.shield`` is off)."""
     if not cfg.shield:
         return None
-    return ForwardShield(size, cell, cfg.shield_ahead, cfg.shield_half_width,
-                         occupied_u8=cfg.shield_occupied_u8)  # fmt: skip
+    return ForwardShield(size, cell, cfg.shield_ahead, cfg.shield_half_width, cfg.shield_start,
+                         cfg.shield_occupied_u8)  # fmt: skip
