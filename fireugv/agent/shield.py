@@ -1,14 +1,13 @@
 """A forward shield: FORWARD is not allowed while the ego crop shows an obstacle in its path.
 
-The robot's swept path over the next ``ahead`` metres beyond its body (from ``start`` ahead of its
-centre, by default just outside its body, to 0.26 m + ``ahead``; ``half_width`` either side of its
-centre line) is read from the occupancy crop of
-the observation (``fireugv.observation``: robot at the centre facing the top). A cell at or above
-``occupied_u8`` (the log-odds grid's uint8: 128 = even odds) in that window blocks FORWARD; the
-agent then picks among the other four actions, greedy or at random (Alshiekh et al. 2018, a shield
-applied before the agent's choice). The mask depends on the observation alone, so the learner applies
-the same one to the next state of a replayed transition (its target's max ranges over allowed
-actions only) and a trained policy needs nothing but its observation.
+The robot's swept path, from ``start`` ahead of its centre (by default just outside its body) to
+``ahead`` metres beyond its body, ``half_width`` either side of its centre line, is read from the
+occupancy crop of the observation (``fireugv.observation``: robot at the centre facing the top). A
+cell at or above ``occupied_u8`` (the log-odds grid's uint8: 128 = even odds) in that window blocks
+FORWARD; the agent then picks among the other four actions, greedy or at random (a preemptive shield,
+Alshiekh et al. 2018). The mask depends on the observation alone, so the learner applies the same one
+to the next state of a replayed transition (its target's max ranges over allowed actions only) and a
+trained policy needs nothing but its observation.
 """
 
 from __future__ import annotations
