@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from fireugv.errors import FireUGVError
-from fireugv.runrecord import keep, trained_steps
+from fireugv.runrecord import keep
 
 
 def main() -> int:
@@ -28,16 +28,12 @@ def main() -> int:
     kept = 0
     for grid in map(Path, args.grids):
         for run in sorted(p for p in grid.iterdir() if p.is_dir()) if grid.is_dir() else []:
-            steps = trained_steps(run)
-            if steps is None or (run / "record.json").is_file():
-                continue
-            if steps[0] < steps[1]:
-                print(f"skip {run}: at {steps[0]} of {steps[1]} steps")
-                continue
-            try:
+            if not (run / "checkpoints" / "last.pt").is_file():
+                continue  # not a run folder (an evaluation, a kept run)
+            try:  # keep() reads the run's steps once and names why it will not keep one
                 dest = keep(run, Path(args.to) / grid.name / run.name)
             except FireUGVError as e:
-                print(f"skip {run}: {e}")
+                print(f"skip {e}")
                 continue
             print(f"kept {run} -> {dest}")
             kept += 1

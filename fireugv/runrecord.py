@@ -47,10 +47,9 @@ def keep(run: str | Path, dest: str | Path) -> Path:
     cannot) and a ``dest`` that holds anything but an earlier record of a run.
     """
     run, dest = Path(run), Path(dest)
-    steps = trained_steps(run) if (run / "checkpoints" / "last.pt").is_file() else None
-    if steps is None:
+    if not (run / "checkpoints" / "last.pt").is_file():
         raise FireUGVError(f"{run}: no checkpoints/last.pt: not a run folder of fireugv train")
-    step, budget = steps
+    step, budget = trained_steps(run)
     if step < budget:
         raise FireUGVError(f"{run}: trained to {step} of its {budget} steps: finish it first")
     if not (run / "best.pt").is_file():

@@ -62,20 +62,20 @@ class DQNLearner:
         """Epsilon-greedy actions [B] (int64): greedy from the online net, random with ``epsilon``;
         with the shield, both among the allowed actions only."""
         q = self.q_values(grid, velocity)
-        if self.shield is None:
-            greedy = q.argmax(axis=1)
-            explore = rng.random(len(greedy)) < epsilon
-            return np.where(explore, rng.integers(self.net.n_actions, size=len(greedy)), greedy)
-        allowed = self.shield.allowed(grid)
-        greedy = np.where(allowed, q, -np.inf).argmax(axis=1)
+        allowed = None if self.shield is None else self.shield.allowed(grid)
+        greedy = (q if allowed is None else np.where(allowed, q, -np.inf)).argmax(axis=1)
         explore = rng.random(len(greedy)) < epsilon
-        return np.where(explore, self.shield.random_actions(allowed, rng), greedy)
+        return np.where(explore, self._random(allowed, len(greedy), rng), greedy)
 
     def random_actions(self, grid: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """Uniformly random actions [B] (the warm-up's), among the allowed ones with the shield."""
-        if self.shield is None:
-            return rng.integers(self.net.n_actions, size=len(grid))
-        return self.shield.random_actions(self.shield.allowed(grid), rng)
+        allowed = None if self.shield is None else self.shield.allowed(grid)
+        return self._random(allowed, len(grid), rng)
+
+    def _random(self, allowed: np.ndarray | None, n: int, rng: np.random.Generator) -> np.ndarray:
+        if allowed is None:
+            return rng.integers(self.net.n_actions, size=n)
+        return self.shield.random_actions(allowed, rng)
 
     # ------------------------------------------------------------------ learning
     def update(self, batch) -> dict:
