@@ -56,6 +56,27 @@ def test_sprays_a_fire_in_reach_and_ahead_turns_to_one_beside():
     assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.0, -0.6))) == Action.TURN_RIGHT
 
 
+def test_takes_a_fire_for_out_after_its_spray_patience_and_goes_for_the_next():
+    # heat that outlasts a fire (cells the camera cannot look at again) must not hold the robot
+    b = belief(Pose2(0, 0, 0), fire=(0.6, 0.0))
+    (r, c), _ = SPEC.world_to_cell(np.array((4.0, 0.0)))
+    b.heat[r, c] = 200  # a second, cooler fire farther on
+    pol = AStarPolicy(AStarConfig(spray_patience=5))
+    assert [pol.act(None, b) for _ in range(5)] == [Action.SPRAY] * 5
+    assert pol.act(None, b) == Action.FORWARD, "the sprayed one is out: drive to the other"
+    assert pol.put_out and math.dist(pol.put_out[0], (0.6, 0.0)) < 0.1
+    pol.reset()
+    assert pol.put_out == [], "a new episode forgets what was put out"
+    never = AStarPolicy(AStarConfig(spray_patience=0))
+    assert {never.act(None, b) for _ in range(40)} == {Action.SPRAY}
+    # a fire that moves on (another hottest cell beyond 0.3 m) starts its own count
+    pol = AStarPolicy(AStarConfig(spray_patience=5))
+    first = belief(Pose2(0, 0, 0), fire=(0.55, -0.25))
+    assert [pol.act(None, first) for _ in range(4)] == [Action.SPRAY] * 4
+    other = belief(Pose2(0, 0, 0), fire=(0.55, 0.25))
+    assert [pol.act(None, other) for _ in range(5)] == [Action.SPRAY] * 5
+
+
 def test_heads_for_a_far_fire_and_never_drives_into_a_wall_ahead():
     pol = AStarPolicy()
     assert pol.act(None, belief(Pose2(0, 0, 0), fire=(5.0, 0.0))) == Action.FORWARD

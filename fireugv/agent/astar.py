@@ -10,7 +10,8 @@ cropping), each step:
 2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
    radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
    steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
-3. act: spray when the goal is a fire within reach and ahead; else turn toward the farthest point
+3. act: spray when the goal is a fire within reach and ahead (for ``spray_patience`` steps at most:
+   then that fire is taken for out and its leftover heat is no goal); else turn toward the farthest point
    of the path (within 2.5 m of it) that a straight line reaches through the inflated grid, or
    drive forward when facing it; after a collision, turn away first.
 """
@@ -50,6 +51,13 @@ class AStarConfig:
     the robot's edge then within 0.5 m of the fire (navigation success), the nozzle well in reach"""
     spray_cone: float = math.radians(30)
     """[rad] ... and within this bearing"""
+    spray_patience: int = 24
+    """[steps] after this many SPRAY steps at one fire, take it for out (0 = never): its heat can
+    outlast it where the camera cannot look at those cells again (measured on maps/val: a robot
+    sprayed a fire put out at step 287 for the rest of its 500 steps). 24 steps is 6 s of spray,
+    twice what a fire at full intensity takes under full exposure"""
+    spray_forget: float = 0.6
+    """[m] heat within this of a fire taken for out is no goal for the rest of the episode"""
     aim_tol: float = math.radians(25)
     """[rad] drive forward when the look-ahead point is within this bearing, else turn"""
     lookahead: float = 0.6
@@ -97,6 +105,9 @@ class AStarPolicy:
         self.t = 0
         self.escape = 0  # turn direction (+1 left, -1 right) while getting the front clear, else 0
         self.escape_steps = 0
+        self.spray_target: tuple[float, float] | None = None
+        self.spray_steps = 0
+        self.put_out: list[tuple[float, float]] = []  # fires taken for out (``spray_patience``)
 
     def act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
@@ -106,7 +117,9 @@ class AStarPolicy:
             bearing = wrap_angle(math.atan2(fire[1] - pose.y, fire[0] - pose.x) - pose.yaw)
             if d <= c.spray_reach:
                 if abs(bearing) <= c.spray_cone:
-                    return int(Action.SPRAY)
+                    if not self._sprayed_enough(fire):
+                        return int(Action.SPRAY)
+                    return self.act(obs, belief)  # that fire is out: on to the next goal
                 return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
         self.t += 1
         self._track_stuck(pose)
@@ -126,11 +139,28 @@ class AStarPolicy:
 
     # ------------------------------------------------------------------ pieces
     def _hottest(self, b: Belief):
-        idx = int(np.argmax(b.heat))
-        if b.heat.flat[idx] < self.cfg.heat_threshold:
+        heat = b.heat
+        if self.put_out:  # heat left where a fire was put out is not a fire
+            heat = heat.copy()
+            r = max(1, round(self.cfg.spray_forget / b.spec.resolution))
+            for rc in b.spec.world_to_cell(np.array(self.put_out))[0]:
+                cv2.circle(heat, (int(rc[1]), int(rc[0])), r, 0, -1)
+        idx = int(np.argmax(heat))
+        if heat.flat[idx] < self.cfg.heat_threshold:
             return None
-        rc = np.array(np.unravel_index(idx, b.heat.shape))
+        rc = np.array(np.unravel_index(idx, heat.shape))
         return tuple(b.spec.cell_to_world(rc))
+
+    def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
+        """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
+        if self.spray_target is None or math.dist(fire, self.spray_target) > 0.3:
+            self.spray_target, self.spray_steps = fire, 0
+        self.spray_steps += 1
+        if not self.cfg.spray_patience or self.spray_steps <= self.cfg.spray_patience:
+            return False
+        self.put_out.append(self.spray_target)
+        self.spray_target, self.spray_steps = None, 0
+        return True
 
     def _track_stuck(self, pose) -> None:
         if (
