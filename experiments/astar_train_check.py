@@ -15,32 +15,22 @@ changed (``--variant lookahead=1.2,aim_tol=0.6``); every variant runs the same e
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from fireugv.agent.astar import AStarConfig, AStarPolicy
+from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
 from fireugv.env import FireUGVEnv
+from fireugv.sim.mapfile import held_out
 from fireugv.train import load_run_config
 from fireugv.types import Action
 
 
 def parse_variant(text: str) -> dict:
     """``"a=1,b=true"`` -> ``{"a": 1.0, "b": True}``, each field checked against ``AStarConfig``."""
-    fields = {f.name: f.type for f in dataclasses.fields(AStarConfig)}
-    out = {}
-    for item in filter(None, text.split(",")):
-        key, sep, value = item.partition("=")
-        if not sep or key not in fields:
-            raise SystemExit(f"--variant {text}: {item!r} is not FIELD=VALUE of AStarConfig "
-                             f"({', '.join(fields)})")  # fmt: skip
-        if fields[key] in (bool, "bool"):
-            out[key] = value.lower() in ("1", "true", "yes", "on")
-        elif fields[key] in (int, "int"):
-            out[key] = int(value)
-        else:
-            out[key] = float(value)
-    return out
+    try:
+        return parse_fields(text)
+    except ValueError as e:
+        raise SystemExit(f"--variant {text}: {e}") from None
 
 
 def episode(job: tuple) -> dict:
@@ -91,7 +81,7 @@ def main() -> None:
     ap.add_argument("--variant", action="append", default=[], help="FIELD=VALUE[,FIELD=VALUE]")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    if "test" in args.maps or "holdout" in args.maps:
+    if held_out(args.maps):
         raise SystemExit(f"{args.maps}: tuning runs on maps/train or maps/val only")
     variants = {"default": {}}
     if args.compare_search:

@@ -20,6 +20,7 @@ import gymnasium as gym
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.policy import DQNPolicy
 from fireugv.agent.shield import ForwardShield
+from fireugv.sim.mapfile import held_out
 from fireugv.types import Action
 
 
@@ -31,7 +32,7 @@ def main() -> None:
     ap.add_argument("--shield-start", type=float, default=None,
                     help="[m] act with a shield whose path starts here (default: the policy's own)")  # fmt: skip
     args = ap.parse_args()
-    if "test" in args.maps or "holdout" in args.maps:
+    if held_out(args.maps):
         raise SystemExit(f"{args.maps}: failures are read on maps/train or maps/val")
     env = None
     for seed in args.seeds:

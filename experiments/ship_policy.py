@@ -26,6 +26,7 @@ import yaml
 
 from fireugv.agent.policy import load_checkpoint
 from fireugv.evaluate import evaluate
+from fireugv.sim.mapfile import held_out
 
 VAL_SEED = 200_000
 POLICY_KEYS = ("format", "net", "config", "step", "version", "commit", "eval")
@@ -50,7 +51,7 @@ def main() -> int:
         "--work", default="runs/ship_selection", help="where the candidates' evaluations go"
     )
     args = ap.parse_args()
-    if "test" in Path(args.maps).parts:
+    if held_out(args.maps):
         print("the shipped policy is chosen on maps/val, never on maps/test")
         return 2
     pols = candidates(Path(args.grid))

@@ -6,8 +6,9 @@ import math
 
 import cv2
 import numpy as np
+import pytest
 
-from fireugv.agent.astar import AStarConfig, AStarPolicy, astar
+from fireugv.agent.astar import AStarConfig, AStarPolicy, astar, parse_fields
 from fireugv.geometry import Pose2
 from fireugv.grid import GridSpec
 from fireugv.types import Action, Belief
@@ -196,3 +197,12 @@ def test_aims_at_the_farthest_path_point_in_sight_not_round_a_corner():
     rc, _ = spec.world_to_cell(line)
     assert not blocked[rc[:, 0], rc[:, 1]][3:].any()
     assert pol.cfg.sight > 0 and AStarPolicy(AStarConfig(sight=0.0)).cfg.sight == 0.0
+
+
+def test_parse_fields_types_each_field_and_names_the_fields_on_a_bad_one():
+    assert parse_fields("sight=0,spray_patience=12,commit=false") == {
+        "sight": 0.0, "spray_patience": 12, "commit": False}  # fmt: skip
+    assert parse_fields("") == {}
+    for bad in ("nope=1", "sight"):
+        with pytest.raises(ValueError, match="is not FIELD=VALUE of AStarConfig .*spray_patience"):
+            parse_fields(bad)

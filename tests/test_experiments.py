@@ -167,3 +167,68 @@ def test_a_record_keeps_only_a_finished_run_and_names_what_is_wrong(tmp_path):
     with pytest.raises(FireUGVError, match="record.json: not a run record"):
         trained_steps(rec)
     assert trained_steps(tmp_path / "maps") is None
+
+
+def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path, monkeypatch):
+    import numpy as np
+    from test_train import tiny_config
+
+    from fireugv.train import Trainer
+
+    mod = runpy.run_path(str(ROOT / "experiments" / "demo_agreement.py"))
+    # the sums themselves, on a made-up set: A* FORWARD x3 (2 matched), SPRAY x1 (missed)
+    r = mod["agreement"](np.array([0, 0, 0, 4]), np.array([0, 0, 1, 1]))
+    assert r["agreement"] == 0.5 and r["states"] == 4
+    assert r["per_expert_action"] == {"FORWARD": (0.667, 3), "SPRAY": (0.0, 1)}
+    assert r["confusion"][0][:2] == [2, 1] and r["confusion"][4][1] == 1
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    run = tmp_path / "run"
+    Trainer(tiny_config(str(maps), steps=80, demo_fraction=1.0), run, progress=False).run()
+    replay = next((run / "checkpoints").glob("replay_*.npz"))
+    with pytest.raises(SystemExit, match="maps/train or maps/val"):
+        mod["main"]([str(run / "checkpoints" / "last.pt"), "--maps", "maps/test"])
+    with pytest.raises(SystemExit, match="'nope=1' is not FIELD=VALUE of AStarConfig"):
+        mod["main"](
+            [str(run / "checkpoints" / "last.pt"), "--maps", str(maps), "--astar", "nope=1"]
+        )
+    out = mod["main"]([str(run / "checkpoints" / "last.pt"), "--replay", str(replay), "--maps", str(maps),
+                       "--episodes", "1", "--replay-sample", "20", "--astar", "spray_patience=0,sight=0",
+                       "--json", str(tmp_path / "a.json"), "--save-states", str(tmp_path / "s.npz")])  # fmt: skip
+    fresh, rep = out["fresh"], out["replay"]
+    assert fresh["states"] == 30  # one A* episode of the tiny env's 30 steps (no fire put out)
+    assert rep["states"] == 20  # every transition of an all-demonstration run is one
+    for r in (fresh, rep):
+        assert sum(map(sum, r["confusion"])) == r["states"] and 0.0 <= r["agreement"] <= 1.0
+    saved = json.loads((tmp_path / "a.json").read_text())
+    assert saved["fresh"]["states"] == 30
+    assert saved["astar"]["spray_patience"] == 0 and saved["astar"]["sight"] == 0.0
+
+    # behaviour cloning on the same replay, tested on the saved fresh states
+    bc = runpy.run_path(str(ROOT / "experiments" / "bc_probe.py"))
+    res = bc["main"](
+        [str(replay), "--fresh", str(tmp_path / "s.npz"), "--steps", "5", "--shift", "0", "2"]
+    )
+    z = np.load(replay)
+    n = int((z["ready"] & z["demo"]).sum())
+    assert n >= 70  # every stored transition of an all-demonstration run is one
+    assert res["train_states"] + res["held_out_states"] == n
+    assert res["held_out_states"] == round(0.2 * n) and res["fresh_states"] == 30
+    assert [r["shift"] for r in res["rows"]] == [0, 2]
+    assert all(0.0 <= r[k] <= 1.0 for r in res["rows"] for k in ("train", "held_out", "fresh"))
+
+
+def test_bc_probe_shift_moves_each_grid_by_at_most_its_pad():
+    import numpy as np
+
+    shift = runpy.run_path(str(ROOT / "experiments" / "bc_probe.py"))["shift"]
+    g = np.arange(2 * 2 * 8 * 8, dtype=np.uint8).reshape(2, 2, 8, 8)
+    rng = np.random.default_rng(0)
+    assert shift(g, 0, rng) is g
+    out = shift(g, 1, rng)
+    assert out.shape == g.shape
+    padded = np.pad(g, ((0, 0), (0, 0), (1, 1), (1, 1)), mode="edge")
+    for i in range(2):
+        crops = [padded[i, :, y : y + 8, x : x + 8] for y in range(3) for x in range(3)]
+        assert any(np.array_equal(out[i], c) for c in crops)

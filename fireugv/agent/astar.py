@@ -18,6 +18,7 @@ cropping), each step:
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 import math
 from dataclasses import dataclass
@@ -82,6 +83,24 @@ class AStarConfig:
     search_skip: float = 0.8
     """[m] unsearched floor this close to the robot is not a goal (the camera cannot look down at
     its own wheels)"""
+
+
+def parse_fields(text: str) -> dict:
+    """``"sight=0,commit=false"`` -> ``{"sight": 0.0, "commit": False}``, for ``AStarConfig(**...)``;
+    a ValueError names the fields when an item is not FIELD=VALUE of one of them."""
+    fields = {f.name: f.type for f in dataclasses.fields(AStarConfig)}
+    out = {}
+    for item in filter(None, text.split(",")):
+        key, sep, value = item.partition("=")
+        if not sep or key not in fields:
+            raise ValueError(f"{item!r} is not FIELD=VALUE of AStarConfig ({', '.join(fields)})")
+        if fields[key] in (bool, "bool"):
+            out[key] = value.lower() in ("1", "true", "yes", "on")
+        elif fields[key] in (int, "int"):
+            out[key] = int(value)
+        else:
+            out[key] = float(value)
+    return out
 
 
 class AStarPolicy:

@@ -1,0 +1,144 @@
+"""How often a DQN's greedy action is A*'s: on the demonstrations it trained on, and on fresh states.
+
+    python experiments/demo_agreement.py POLICY.pt [--replay RUN/checkpoints/replay_*.npz]
+                                         [--maps maps/val] [--episodes 6] [--seed 5000]
+                                         [--astar FIELD=VALUE,...] [--json OUT.json]
+                                         [--save-states STATES.npz]
+
+The A* baseline drives ``--episodes`` episodes on ``--maps`` in the policy's own env; at each of its
+states the policy's greedy action (over the actions its shield allows, as it acts) is compared with
+A*'s. With ``--replay`` (a run's checkpointed replay), the same is done on a sample of the
+demonstration transitions the policy was trained on. A policy that matches A* far better on the
+replay's states than on fresh ones has learned those states, not the rule behind them. Part of the gap
+is A*'s own memory (its plan, its stuck counter), which no single observation shows. ``--astar``
+sets ``AStarConfig`` fields, to compare with the A* that made a run's demonstrations
+(``sight=0,spray_patience=0`` for runs before session 5's sight lines). maps/test is refused.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import fireugv  # noqa: F401  (registers FireUGV-v0)
+from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
+from fireugv.agent.dqn import obs_to_arrays
+from fireugv.agent.policy import DQNPolicy
+from fireugv.sim.mapfile import held_out
+from fireugv.types import Action
+
+N_ACTIONS = len(Action)
+
+
+def greedy(pol: DQNPolicy, grid: np.ndarray, velocity: np.ndarray, chunk: int = 512) -> np.ndarray:
+    """The policy's greedy actions [N] for uint8 grids [N, 2, G, G], over its shield's allowed ones."""
+    qs = []
+    with torch.no_grad():
+        for i in range(0, len(grid), chunk):
+            g, v = torch.from_numpy(grid[i : i + chunk]), torch.from_numpy(velocity[i : i + chunk])
+            qs.append(pol.net(g, v).numpy())
+    q = np.concatenate(qs) if qs else np.zeros((0, N_ACTIONS), np.float32)
+    if pol.shield is not None:
+        q = np.where(pol.shield.allowed(grid), q, -np.inf)
+    return q.argmax(axis=1)
+
+
+def agreement(expert: np.ndarray, chosen: np.ndarray) -> dict:
+    """Share of states where ``chosen`` is ``expert``'s action, per expert action too, and the
+    confusion counts ``[expert][chosen]``."""
+    conf = np.zeros((N_ACTIONS, N_ACTIONS), dtype=int)
+    np.add.at(conf, (expert, chosen), 1)
+    per = {Action(a).name: (round(float(conf[a, a] / conf[a].sum()), 3), int(conf[a].sum()))
+           for a in range(N_ACTIONS) if conf[a].sum()}  # fmt: skip
+    return {"states": int(len(expert)),
+            "agreement": round(float((expert == chosen).mean()), 3) if len(expert) else None,
+            "per_expert_action": per, "confusion": conf.tolist()}  # fmt: skip
+
+
+def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg: AStarConfig):
+    """(grid, velocity, A* action) at every state of ``episodes`` A*-driven episodes."""
+    env = gym.make("FireUGV-v0", maps=maps, config=pol.config.env)
+    astar = AStarPolicy(astar_cfg)
+    grids, vels, acts = [], [], []
+    for ep in range(episodes):
+        obs, _ = env.reset(seed=seed + ep)
+        astar.reset()
+        while True:
+            a = astar.act(obs, env.unwrapped.belief())
+            g, v = obs_to_arrays(obs)
+            grids.append(g[0]), vels.append(v[0]), acts.append(a)
+            obs, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                break
+    env.close()
+    return np.array(grids), np.array(vels), np.array(acts, dtype=np.int64)
+
+
+def replay_demos(path: str, n: int, seed: int):
+    """(grid, velocity, action) of up to ``n`` demonstration transitions of a saved replay."""
+    z = np.load(path)
+    ready, demo = z["ready"].reshape(-1), z["demo"].reshape(-1)
+    idx = np.flatnonzero(ready & demo)
+    if not len(idx):
+        raise SystemExit(f"{path}: the replay holds no demonstration transitions")
+    idx = np.sort(np.random.default_rng(seed).choice(idx, min(n, len(idx)), replace=False))
+    size = z["grid"].shape[-1]
+    return (z["grid"].reshape(-1, 2, size, size)[idx], z["velocity"].reshape(-1, 2)[idx],
+            z["action"].reshape(-1)[idx])  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("policy")
+    ap.add_argument("--replay", help="a run's checkpointed replay (checkpoints/replay_*.npz)")
+    ap.add_argument("--replay-sample", type=int, default=4000)
+    ap.add_argument("--maps", default="maps/val")
+    ap.add_argument("--episodes", type=int, default=6)
+    ap.add_argument("--seed", type=int, default=5000)
+    ap.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]",
+                    help="the A*'s AStarConfig fields, as the run's demonstrator had them "
+                    "(sight=0,spray_patience=0: session 4's A*)")  # fmt: skip
+    ap.add_argument("--json", help="also write the numbers here")
+    ap.add_argument("--save-states", metavar="NPZ",
+                    help="also write the fresh states and A*'s actions (grid, velocity, action)")  # fmt: skip
+    args = ap.parse_args(argv)
+    if held_out(args.maps):
+        raise SystemExit(f"{args.maps}: agreement is read on maps/train or maps/val")
+    try:
+        astar_cfg = AStarConfig(**parse_fields(args.astar))
+    except ValueError as e:
+        raise SystemExit(f"--astar {args.astar}: {e}") from None
+    pol = DQNPolicy(args.policy)
+    out = {"policy": args.policy, "maps": args.maps, "episodes": args.episodes,
+           "seed": args.seed, "astar": dataclasses.asdict(astar_cfg)}  # fmt: skip
+    g, v, a = fresh_states(pol, args.maps, args.episodes, args.seed, astar_cfg)
+    out["fresh"] = agreement(a, greedy(pol, g, v))
+    if args.save_states:
+        np.savez_compressed(args.save_states, grid=g, velocity=v, action=a)
+    if args.replay:
+        g, v, a = replay_demos(args.replay, args.replay_sample, args.seed)
+        out["replay"] = {"file": args.replay, **agreement(a, greedy(pol, g, v))}
+    print(f"| states | count | agreement with A* | {' | '.join(x.name for x in Action)} |")
+    print("|---|---:|---:|" + "---:|" * N_ACTIONS)
+    for key in ("replay", "fresh"):
+        if key in out:
+            r = out[key]
+            cells = [f"{r['per_expert_action'][x.name][0]:.2f} ({r['per_expert_action'][x.name][1]})"
+                     if x.name in r["per_expert_action"] else "-" for x in Action]  # fmt: skip
+            label = "replay demonstrations" if key == "replay" else f"fresh A* on {args.maps}"
+            print(f"| {label} | {r['states']} | {r['agreement']:.2f} | {' | '.join(cells)} |")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return out
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
