@@ -1,43 +1,106 @@
-"""How well the DQN's network can imitate A* at all: behaviour cloning on a run's demonstrations.
+"""How well the DQN's network can imitate A* at all, from which inputs: behaviour cloning.
 
-    python experiments/bc_probe.py RUN/checkpoints/replay_*.npz --fresh STATES.npz
-                                   [--steps 6000] [--shift 0 3] [--seed 0] [--json OUT.json]
+    python experiments/bc_probe.py collect --maps maps/val --episodes 6 --seed 5000 --out val.npz
+                                           [--astar FIELD=VALUE,...]
+    python experiments/bc_probe.py fit TRAIN.npz --test val.npz [--steps 6000] [--shift 0 3]
+                                       [--inputs local local+wide] [--json OUT.json]
 
-The Q-network (``fireugv.agent.networks.QNetwork``) is trained as a classifier of A*'s action
-(cross-entropy, Adam 1e-4, batch 32) on the newest 80 % of the replay's demonstration transitions,
-in each env stream's write order; the oldest 20 % are held out (other episodes). Each ``--shift``
-value trains one network, with random shifts of up to that many cells as augmentation (edge-padded,
-as DrQ does for pixels; 0 = none). Reported: accuracy on the training part, the held-out part, and
-fresh A* states (``experiments/demo_agreement.py --save-states``). Accuracy on fresh states is the
-most any observation-only imitation of this A* gets from this data; part of what it misses is A*'s
-own memory (its plan, its stuck counter), which no single observation shows.
+``collect`` drives A* episodes (maps/train or maps/val) in the env of ``configs/main.yaml`` and saves,
+at every state, the DQN's observation (``local``: the 8 m heading-up crops of occupancy and heat),
+a ``wide`` view of the same belief grids (32 m heading-up, 0.5 m cells: the whole building), the
+velocity and A*'s action.
+
+``fit`` trains the Q-network (``fireugv.agent.networks.QNetwork``) as a classifier of A*'s action
+(cross-entropy, Adam 1e-4, batch 32) and reports its accuracy on the training states, on held-out
+ones and on ``--test``. ``TRAIN.npz`` is a ``collect`` file, or a run's checkpointed replay
+(``checkpoints/replay_*.npz``, its demonstration transitions; the newest 80 % in each env stream's
+write order train, the oldest 20 % are held out; ``local`` inputs only). One network per
+``--shift`` (random shifts of up to that many cells as augmentation, edge-padded, as DrQ does for
+pixels; 0 = none) and per ``--inputs``. Accuracy on fresh states is the most an observation-only
+imitation of this A* gets from these data; part of what it misses is A*'s own memory (its plan, its
+stuck counter), which no single observation shows.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
 
+import cv2
 import numpy as np
 import torch
 import torch.nn.functional as F
 
+from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
+from fireugv.agent.dqn import obs_to_arrays
 from fireugv.agent.networks import QNetwork
-from fireugv.types import Action
+from fireugv.env import FireUGVEnv
+from fireugv.grid import GridSpec
+from fireugv.observation import UNKNOWN, ObservationBuilder
+from fireugv.sim.mapfile import held_out
+from fireugv.train import load_run_config
+from fireugv.types import Action, Belief
+
+WIDE_CELL = 0.5  # [m]: 64 cells x 0.5 m = a 32 m window, the largest building's 26 m and more
 
 
-def demo_split(path: str, held_out: float = 0.2):
-    """((grid, velocity, action) of the newest ``1 - held_out``, the same of the oldest
-    ``held_out``) of a saved replay's demonstration transitions, per env stream in write order."""
+class WideView:
+    """The belief grids block-averaged to ``WIDE_CELL`` and cut heading-up like the observation."""
+
+    def __init__(self, obs_cfg):
+        self.builder = ObservationBuilder(
+            dataclasses.replace(obs_cfg, cell=WIDE_CELL, border_heat=False)
+        )
+
+    def __call__(self, b: Belief) -> np.ndarray:
+        s = b.spec
+        k = max(1, round(WIDE_CELL / s.resolution))
+        h, w = s.height // k, s.width // k
+        spec = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
+        out = []
+        for grid, outside in ((b.occupancy, UNKNOWN), (b.heat, 0)):
+            coarse = cv2.resize(grid[: h * k, : w * k], (w, h), interpolation=cv2.INTER_AREA)
+            out.append(self.builder.crop(coarse, spec, b.pose, outside))
+        return np.stack(out)
+
+
+def collect(maps: str, episodes: int, seed: int, astar_cfg: AStarConfig, config: str) -> dict:
+    env_cfg = load_run_config(config).env
+    env, astar, wide = (
+        FireUGVEnv(maps, env_cfg),
+        AStarPolicy(astar_cfg),
+        WideView(env_cfg.observation),
+    )
+    rows = {"local": [], "wide": [], "velocity": [], "action": []}
+    for ep in range(episodes):
+        obs, _ = env.reset(seed=seed + ep)
+        astar.reset()
+        while True:
+            b = env.belief()
+            a = astar.act(obs, b)
+            g, v = obs_to_arrays(obs)
+            for key, x in (("local", g[0]), ("wide", wide(b)), ("velocity", v[0]), ("action", a)):
+                rows[key].append(x)
+            obs, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                break
+    env.close()
+    return {k: np.array(x, dtype=np.int64 if k == "action" else None) for k, x in rows.items()}
+
+
+def replay_split(path: str, held: float = 0.2) -> tuple[dict, dict]:
+    """(train, held-out) states of a saved replay's demonstration transitions: the newest
+    ``1 - held`` and the oldest ``held`` of each env stream, in write order."""
     z = np.load(path)
     rows, envs = z["ready"].shape
     train, test = [], []
     for e in range(envs):
         order = (np.arange(rows) + z["cursor"][e]) % rows  # oldest first (the ring's next write)
         idx = order[z["ready"][order, e] & z["demo"][order, e]]
-        k = int(round(len(idx) * held_out))
+        k = int(round(len(idx) * held))
         test += [(r, e) for r in idx[:k]]
         train += [(r, e) for r in idx[k:]]
     if not train or not test:
@@ -47,9 +110,19 @@ def demo_split(path: str, held_out: float = 0.2):
 
     def take(pairs):
         r, e = np.array(pairs).T
-        return z["grid"][r, e], z["velocity"][r, e], z["action"][r, e]
+        return {
+            "local": z["grid"][r, e],
+            "velocity": z["velocity"][r, e],
+            "action": z["action"][r, e],
+        }
 
     return take(train), take(test)
+
+
+def episode_split(d: dict, held: float = 0.2) -> tuple[dict, dict]:
+    """(train, held-out) of a ``collect`` file: its last ``held`` of states (other episodes)."""
+    k = len(d["action"]) - int(round(len(d["action"]) * held))
+    return {n: x[:k] for n, x in d.items()}, {n: x[k:] for n, x in d.items()}
 
 
 def shift(grid: np.ndarray, pad: int, rng: np.random.Generator) -> np.ndarray:
@@ -63,56 +136,92 @@ def shift(grid: np.ndarray, pad: int, rng: np.random.Generator) -> np.ndarray:
     return np.stack([padded[i, :, dy[i] : dy[i] + h, dx[i] : dx[i] + w] for i in range(n)])
 
 
-def accuracy(net: QNetwork, grid, velocity, action, chunk: int = 512) -> float:
+def inputs(d: dict, which: str) -> np.ndarray:
+    if which == "local":
+        return d["local"]
+    if "wide" not in d:
+        raise SystemExit(f"--inputs {which}: these states have no wide view (a replay has none)")
+    return d["wide"] if which == "wide" else np.concatenate([d["local"], d["wide"]], axis=1)
+
+
+def accuracy(net: QNetwork, x: np.ndarray, d: dict, chunk: int = 512) -> float:
     with torch.no_grad():
-        q = [net(torch.from_numpy(grid[i : i + chunk]), torch.from_numpy(velocity[i : i + chunk]))
-             for i in range(0, len(grid), chunk)]  # fmt: skip
-    return round(float((torch.cat(q).argmax(1).numpy() == action).mean()), 3)
+        q = [net(torch.from_numpy(x[i : i + chunk]), torch.from_numpy(d["velocity"][i : i + chunk]))
+             for i in range(0, len(x), chunk)]  # fmt: skip
+    return round(float((torch.cat(q).argmax(1).numpy() == d["action"]).mean()), 3)
 
 
-def clone(train, steps: int, pad: int, seed: int) -> QNetwork:
-    g, v, a = train
+def clone(x: np.ndarray, d: dict, steps: int, pad: int, seed: int) -> QNetwork:
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    net = QNetwork(len(Action), g.shape[-1])
+    net = QNetwork(len(Action), x.shape[-1], channels=x.shape[1])
     opt = torch.optim.Adam(net.parameters(), lr=1e-4)
     for _ in range(steps):
-        i = rng.integers(0, len(a), 32)
-        logits = net(torch.from_numpy(shift(g[i], pad, rng)), torch.from_numpy(v[i]))
-        loss = F.cross_entropy(logits, torch.from_numpy(a[i]))
+        i = rng.integers(0, len(x), 32)
+        logits = net(torch.from_numpy(shift(x[i], pad, rng)), torch.from_numpy(d["velocity"][i]))
+        loss = F.cross_entropy(logits, torch.from_numpy(d["action"][i]))
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
     return net
 
 
+def fit(args) -> dict:
+    torch.set_num_threads(1)
+    src = np.load(args.train)
+    train, held = replay_split(args.train) if "demo" in src.files else episode_split(dict(src))
+    test = dict(np.load(args.test))
+    out = {"train": args.train, "test": args.test, "steps": args.steps, "seed": args.seed,
+           "train_states": len(train["action"]), "held_out_states": len(held["action"]),
+           "test_states": len(test["action"]), "rows": []}  # fmt: skip
+    print("| inputs | shift (cells) | train | held-out | test |")
+    print("|---|---:|---:|---:|---:|")
+    for which in args.inputs:
+        x = inputs(train, which)
+        for pad in args.shift:
+            net = clone(x, train, args.steps, pad, args.seed)
+            row = {"inputs": which, "shift": pad, "train": accuracy(net, x, train),
+                   "held_out": accuracy(net, inputs(held, which), held),
+                   "test": accuracy(net, inputs(test, which), test)}  # fmt: skip
+            out["rows"].append(row)
+            print(f"| {which} | {pad} | {row['train']:.3f} | {row['held_out']:.3f} | {row['test']:.3f} |",
+                  flush=True)  # fmt: skip
+    return out
+
+
 def main(argv: list[str] | None = None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("replay")
-    ap.add_argument("--fresh", required=True, help="demo_agreement.py --save-states output")
-    ap.add_argument("--steps", type=int, default=6000)
-    ap.add_argument("--shift", type=int, nargs="+", default=[0, 3])
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--json")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("collect", help="A*-driven episodes -> states and A*'s actions")
+    c.add_argument("--maps", default="maps/val")
+    c.add_argument("--episodes", type=int, default=6)
+    c.add_argument("--seed", type=int, default=5000)
+    c.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]", help="AStarConfig fields")
+    c.add_argument("--config", default="configs/main.yaml", help="the env of this preset")
+    c.add_argument("--out", required=True)
+    f = sub.add_parser("fit", help="behaviour cloning on TRAIN, accuracy on held-out and --test")
+    f.add_argument("train", help="a collect file or a run's checkpointed replay")
+    f.add_argument("--test", required=True, help="a collect file")
+    f.add_argument("--steps", type=int, default=6000)
+    f.add_argument("--shift", type=int, nargs="+", default=[0])
+    f.add_argument(
+        "--inputs", nargs="+", default=["local"], choices=["local", "wide", "local+wide"]
+    )
+    f.add_argument("--seed", type=int, default=0)
+    f.add_argument("--json")
     args = ap.parse_args(argv)
-    torch.set_num_threads(1)
-    train, test = demo_split(args.replay)
-    f = np.load(args.fresh)
-    fresh = f["grid"], f["velocity"], f["action"]
-    out = {"replay": args.replay, "fresh": args.fresh, "steps": args.steps, "seed": args.seed,
-           "train_states": len(train[2]), "held_out_states": len(test[2]),
-           "fresh_states": len(fresh[2]), "rows": []}  # fmt: skip
-    print("| shift (cells) | train | held-out demonstrations | fresh A* states |")
-    print("|---:|---:|---:|---:|")
-    for pad in args.shift:
-        net = clone(train, args.steps, pad, args.seed)
-        row = {"shift": pad, "train": accuracy(net, *train), "held_out": accuracy(net, *test),
-               "fresh": accuracy(net, *fresh)}  # fmt: skip
-        out["rows"].append(row)
-        print(
-            f"| {pad} | {row['train']:.3f} | {row['held_out']:.3f} | {row['fresh']:.3f} |",
-            flush=True,
-        )
+    if args.cmd == "collect":
+        if held_out(args.maps):
+            raise SystemExit(f"{args.maps}: imitation is probed on maps/train or maps/val")
+        try:
+            astar_cfg = AStarConfig(**parse_fields(args.astar))
+        except ValueError as e:
+            raise SystemExit(f"--astar {args.astar}: {e}") from None
+        d = collect(args.maps, args.episodes, args.seed, astar_cfg, args.config)
+        np.savez_compressed(args.out, **d)
+        print(f"{args.out}: {len(d['action'])} states of {args.episodes} episodes on {args.maps}")
+        return {"states": len(d["action"])}
+    out = fit(args)
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(out, indent=1))

@@ -3,7 +3,6 @@
     python experiments/demo_agreement.py POLICY.pt [--replay RUN/checkpoints/replay_*.npz]
                                          [--maps maps/val] [--episodes 6] [--seed 5000]
                                          [--astar FIELD=VALUE,...] [--json OUT.json]
-                                         [--save-states STATES.npz]
 
 The A* baseline drives ``--episodes`` episodes on ``--maps`` in the policy's own env; at each of its
 states the policy's greedy action (over the actions its shield allows, as it acts) is compared with
@@ -106,8 +105,6 @@ def main(argv: list[str] | None = None) -> dict:
                     help="the A*'s AStarConfig fields, as the run's demonstrator had them "
                     "(sight=0,spray_patience=0: session 4's A*)")  # fmt: skip
     ap.add_argument("--json", help="also write the numbers here")
-    ap.add_argument("--save-states", metavar="NPZ",
-                    help="also write the fresh states and A*'s actions (grid, velocity, action)")  # fmt: skip
     args = ap.parse_args(argv)
     if held_out(args.maps):
         raise SystemExit(f"{args.maps}: agreement is read on maps/train or maps/val")
@@ -120,8 +117,6 @@ def main(argv: list[str] | None = None) -> dict:
            "seed": args.seed, "astar": dataclasses.asdict(astar_cfg)}  # fmt: skip
     g, v, a = fresh_states(pol, args.maps, args.episodes, args.seed, astar_cfg)
     out["fresh"] = agreement(a, greedy(pol, g, v))
-    if args.save_states:
-        np.savez_compressed(args.save_states, grid=g, velocity=v, action=a)
     if args.replay:
         g, v, a = replay_demos(args.replay, args.replay_sample, args.seed)
         out["replay"] = {"file": args.replay, **agreement(a, greedy(pol, g, v))}

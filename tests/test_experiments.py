@@ -195,7 +195,7 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
         )
     out = mod["main"]([str(run / "checkpoints" / "last.pt"), "--replay", str(replay), "--maps", str(maps),
                        "--episodes", "1", "--replay-sample", "20", "--astar", "spray_patience=0,sight=0",
-                       "--json", str(tmp_path / "a.json"), "--save-states", str(tmp_path / "s.npz")])  # fmt: skip
+                       "--json", str(tmp_path / "a.json")])  # fmt: skip
     fresh, rep = out["fresh"], out["replay"]
     assert fresh["states"] == 30  # one A* episode of the tiny env's 30 steps (no fire put out)
     assert rep["states"] == 20  # every transition of an all-demonstration run is one
@@ -205,18 +205,41 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
     assert saved["fresh"]["states"] == 30
     assert saved["astar"]["spray_patience"] == 0 and saved["astar"]["sight"] == 0.0
 
-    # behaviour cloning on the same replay, tested on the saved fresh states
-    bc = runpy.run_path(str(ROOT / "experiments" / "bc_probe.py"))
-    res = bc["main"](
-        [str(replay), "--fresh", str(tmp_path / "s.npz"), "--steps", "5", "--shift", "0", "2"]
+    # behaviour cloning: A* states collected with the wide view, cloned from them and from the replay
+    bc = runpy.run_path(str(ROOT / "experiments" / "bc_probe.py"))["main"]
+    env_preset = tmp_path / "env.yaml"
+    env_preset.write_text(
+        yaml.safe_dump({"env": {"max_steps": 30, "mapping": {"pose": "ground_truth"}}})
     )
+    states = tmp_path / "s.npz"
+    with pytest.raises(SystemExit, match="maps/train or maps/val"):
+        bc(["collect", "--maps", "maps/test", "--out", str(states)])
+    m = bc(["collect", "--maps", str(maps), "--episodes", "2", "--seed", "0", "--config", str(env_preset),
+            "--out", str(states)])["states"]  # fmt: skip
+    assert 30 < m <= 60  # two episodes of at most 30 steps (one may end with the fire out)
+    d = np.load(states)
+    assert d["local"].shape == (m, 2, 64, 64) and d["wide"].shape == (m, 2, 64, 64)
+    assert len(d["action"]) == len(d["velocity"]) == m
+    assert d["wide"][0, 0].mean() > d["local"][0, 0].mean(), "the wide view holds more unknown"
+    res = bc(["fit", str(states), "--test", str(states), "--steps", "5", "--inputs", "local", "local+wide",
+              "--shift", "0", "2"])  # fmt: skip
+    assert (
+        res["held_out_states"] == round(0.2 * m)
+        and res["train_states"] + res["held_out_states"] == m
+    )
+    assert res["test_states"] == m
+    assert [(r["inputs"], r["shift"]) for r in res["rows"]] == [
+        ("local", 0), ("local", 2), ("local+wide", 0), ("local+wide", 2)]  # fmt: skip
+    assert all(0.0 <= r[k] <= 1.0 for r in res["rows"] for k in ("train", "held_out", "test"))
+    rep = bc(["fit", str(replay), "--test", str(states), "--steps", "5"])
     z = np.load(replay)
     n = int((z["ready"] & z["demo"]).sum())
     assert n >= 70  # every stored transition of an all-demonstration run is one
-    assert res["train_states"] + res["held_out_states"] == n
-    assert res["held_out_states"] == round(0.2 * n) and res["fresh_states"] == 30
-    assert [r["shift"] for r in res["rows"]] == [0, 2]
-    assert all(0.0 <= r[k] <= 1.0 for r in res["rows"] for k in ("train", "held_out", "fresh"))
+    assert rep["train_states"] + rep["held_out_states"] == n and rep["held_out_states"] == round(
+        0.2 * n
+    )
+    with pytest.raises(SystemExit, match="no wide view"):
+        bc(["fit", str(replay), "--test", str(states), "--steps", "5", "--inputs", "wide"])
 
 
 def test_bc_probe_shift_moves_each_grid_by_at_most_its_pad():

@@ -17,13 +17,12 @@ def conv_out(size: int) -> int:
 
 
 class QNetwork(nn.Module):
-    def __init__(
-        self, n_actions: int = 5, grid: int = 64, hidden: int = 512, dueling: bool = False
-    ):
+    def __init__(self, n_actions: int = 5, grid: int = 64, hidden: int = 512, dueling: bool = False,
+                 channels: int = 2):  # fmt: skip
         super().__init__()
         self.n_actions, self.grid, self.hidden, self.dueling = n_actions, grid, hidden, dueling
         self.conv = nn.Sequential(
-            nn.Conv2d(2, 32, 8, stride=4), nn.ReLU(),
+            nn.Conv2d(channels, 32, 8, stride=4), nn.ReLU(),
             nn.Conv2d(32, 64, 4, stride=2), nn.ReLU(), nn.Flatten(),
         )  # fmt: skip
         features = 64 * conv_out(grid) ** 2 + 2
