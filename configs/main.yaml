@@ -30,7 +30,7 @@
 #   crop shows an obstacle in the robot's path over the next 0.45 m, in acting and in the learner's
 #   target (A*'s front check, read from the observation);
 # - the shielded path starts at the robot's centre (dqn.shield_start 0), not just outside its body:
-#   seed 0 (results/runs/main/main_s0) still pushed for up to 365 steps into doors and walls its
+#   seed 0 (results/dev_runs/main_shield_s0) still pushed for up to 365 steps into doors and walls its
 #   shield window read as free, wedged in gaps whose edges sat beside its front half
 #   (experiments/collision_probe.py); acting with the window from the centre, its 4 maps/val
 #   episodes with the most collisions had 0 collision steps instead of 365, 92, 68 and 19.
