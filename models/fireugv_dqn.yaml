@@ -169,6 +169,7 @@ dqn:
   demo_weight: 1.0
   demo_margin: 0.8
   shield: true
+  shield_start: 0.0
   shield_ahead: 0.45
   shield_half_width: 0.27
   shield_occupied_u8: 140
