@@ -5,10 +5,10 @@
     python experiments/bc_probe.py fit TRAIN.npz --test val.npz [--steps 6000] [--shift 0 3]
                                        [--inputs local local+wide] [--json OUT.json]
 
-``collect`` drives A* episodes (maps/train or maps/val) in the env of ``configs/main.yaml`` and saves,
-at every state, the DQN's observation (``local``: the 8 m heading-up crops of occupancy and heat),
-a ``wide`` view of the same belief grids (32 m heading-up, 0.5 m cells: the whole building), the
-velocity and A*'s action.
+``collect`` drives A* episodes (maps/train or maps/val) in the env of ``configs/main.yaml`` and
+saves, at every state, the DQN's observation (``local``: the 8 m heading-up crops of occupancy and
+heat), a ``wide`` view of the same belief grids (32 m heading-up, 0.5 m cells: the whole building),
+the velocity and A*'s action.
 
 ``fit`` trains the Q-network (``fireugv.agent.networks.QNetwork``) as a classifier of A*'s action
 (cross-entropy, Adam 1e-4, batch 32) and reports its accuracy on the training states, on held-out
@@ -184,8 +184,8 @@ def fit(args) -> dict:
                    "held_out": accuracy(net, inputs(held, which), held),
                    "test": accuracy(net, inputs(test, which), test)}  # fmt: skip
             out["rows"].append(row)
-            print(f"| {which} | {pad} | {row['train']:.3f} | {row['held_out']:.3f} | {row['test']:.3f} |",
-                  flush=True)  # fmt: skip
+            cells = " | ".join(f"{row[k]:.3f}" for k in ("train", "held_out", "test"))
+            print(f"| {which} | {pad} | {cells} |", flush=True)
     return out
 
 

@@ -1,4 +1,4 @@
-"""How often a DQN's greedy action is A*'s: on the demonstrations it trained on, and on fresh states.
+"""How often a DQN's greedy action is A*'s: on the demonstrations it trained on, and on fresh ones.
 
     python experiments/demo_agreement.py POLICY.pt [--replay RUN/checkpoints/replay_*.npz]
                                          [--maps maps/val] [--episodes 6] [--seed 5000]
@@ -8,8 +8,8 @@ The A* baseline drives ``--episodes`` episodes on ``--maps`` in the policy's own
 states the policy's greedy action (over the actions its shield allows, as it acts) is compared with
 A*'s. With ``--replay`` (a run's checkpointed replay), the same is done on a sample of the
 demonstration transitions the policy was trained on. A policy that matches A* far better on the
-replay's states than on fresh ones has learned those states, not the rule behind them. Part of the gap
-is A*'s own memory (its plan, its stuck counter), which no single observation shows. ``--astar``
+replay's states than on fresh ones has learned those states, not the rule behind them. Part of the
+gap is A*'s own memory (its plan, its stuck counter), which no single observation shows. ``--astar``
 sets ``AStarConfig`` fields, to compare with the A* that made a run's demonstrations
 (``sight=0,spray_patience=0`` for runs before session 5's sight lines). maps/test is refused.
 """
@@ -37,7 +37,8 @@ N_ACTIONS = len(Action)
 
 
 def greedy(pol: DQNPolicy, grid: np.ndarray, velocity: np.ndarray, chunk: int = 512) -> np.ndarray:
-    """The policy's greedy actions [N] for uint8 grids [N, 2, G, G], over its shield's allowed ones."""
+    """The policy's greedy actions [N] for uint8 grids [N, 2, G, G], over its shield's allowed
+    actions."""
     qs = []
     with torch.no_grad():
         for i in range(0, len(grid), chunk):
@@ -125,8 +126,9 @@ def main(argv: list[str] | None = None) -> dict:
     for key in ("replay", "fresh"):
         if key in out:
             r = out[key]
-            cells = [f"{r['per_expert_action'][x.name][0]:.2f} ({r['per_expert_action'][x.name][1]})"
-                     if x.name in r["per_expert_action"] else "-" for x in Action]  # fmt: skip
+            per = r["per_expert_action"]
+            cells = [f"{per[x.name][0]:.2f} ({per[x.name][1]})" if x.name in per else "-"
+                     for x in Action]  # fmt: skip
             label = "replay demonstrations" if key == "replay" else f"fresh A* on {args.maps}"
             print(f"| {label} | {r['states']} | {r['agreement']:.2f} | {' | '.join(cells)} |")
     if args.json:

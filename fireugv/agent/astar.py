@@ -10,10 +10,10 @@ cropping), each step:
 2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
    radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
    steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
-3. act: spray when the goal is a fire within reach and ahead (for ``spray_patience`` steps at most:
-   then that fire is taken for out and its leftover heat is no goal); else turn toward the farthest point
-   of the path (within 2.5 m of it) that a straight line reaches through the inflated grid, or
-   drive forward when facing it; after a collision, turn away first.
+3. act: spray when the goal is a fire within reach and ahead (for ``spray_patience`` steps at
+   most: then that fire is taken for out and its leftover heat is no goal); else turn toward the
+   farthest point of the path (within 2.5 m of it) that a straight line reaches through the
+   inflated grid, or drive forward when facing it; after a collision, turn away first.
 """
 
 from __future__ import annotations
@@ -86,8 +86,8 @@ class AStarConfig:
 
 
 def parse_fields(text: str) -> dict:
-    """``"sight=0,commit=false"`` -> ``{"sight": 0.0, "commit": False}``, for ``AStarConfig(**...)``;
-    a ValueError names the fields when an item is not FIELD=VALUE of one of them."""
+    """``"sight=0,commit=false"`` -> ``{"sight": 0.0, "commit": False}``, for
+    ``AStarConfig(**...)``; a ValueError names the fields when an item is not FIELD=VALUE of one."""
     fields = {f.name: f.type for f in dataclasses.fields(AStarConfig)}
     out = {}
     for item in filter(None, text.split(",")):
