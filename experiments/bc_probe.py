@@ -35,8 +35,10 @@ import torch
 import torch.nn.functional as F
 
 from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
+from fireugv.agent.demo import expert_steps
 from fireugv.agent.dqn import obs_to_arrays
 from fireugv.agent.networks import QNetwork
+from fireugv.agent.replay import saved_demonstrations
 from fireugv.env import FireUGVEnv
 from fireugv.grid import GridSpec
 from fireugv.observation import UNKNOWN, ObservationBuilder
@@ -69,54 +71,30 @@ class WideView:
 
 def collect(maps: str, episodes: int, seed: int, astar_cfg: AStarConfig, config: str) -> dict:
     env_cfg = load_run_config(config).env
-    env, astar, wide = (
-        FireUGVEnv(maps, env_cfg),
-        AStarPolicy(astar_cfg),
-        WideView(env_cfg.observation),
-    )
+    env, wide = FireUGVEnv(maps, env_cfg), WideView(env_cfg.observation)
     rows = {"local": [], "wide": [], "velocity": [], "action": []}
-    for ep in range(episodes):
-        obs, _ = env.reset(seed=seed + ep)
-        astar.reset()
-        while True:
-            b = env.belief()
-            a = astar.act(obs, b)
-            g, v = obs_to_arrays(obs)
-            for key, x in (("local", g[0]), ("wide", wide(b)), ("velocity", v[0]), ("action", a)):
-                rows[key].append(x)
-            obs, _, term, trunc, _ = env.step(a)
-            if term or trunc:
-                break
+    for obs, b, a in expert_steps(env, AStarPolicy(astar_cfg), range(seed, seed + episodes)):
+        g, v = obs_to_arrays(obs)
+        for key, x in (("local", g[0]), ("wide", wide(b)), ("velocity", v[0]), ("action", a)):
+            rows[key].append(x)
     env.close()
     return {k: np.array(x, dtype=np.int64 if k == "action" else None) for k, x in rows.items()}
 
 
 def replay_split(path: str, held: float = 0.2) -> tuple[dict, dict]:
     """(train, held-out) states of a saved replay's demonstration transitions: the newest
-    ``1 - held`` and the oldest ``held`` of each env stream, in write order."""
-    z = np.load(path)
-    rows, envs = z["ready"].shape
-    train, test = [], []
-    for e in range(envs):
-        order = (np.arange(rows) + z["cursor"][e]) % rows  # oldest first (the ring's next write)
-        idx = order[z["ready"][order, e] & z["demo"][order, e]]
-        k = int(round(len(idx) * held))
-        test += [(r, e) for r in idx[:k]]
-        train += [(r, e) for r in idx[k:]]
-    if not train or not test:
-        raise SystemExit(
-            f"{path}: too few demonstration transitions to split ({len(train) + len(test)})"
-        )
-
-    def take(pairs):
-        r, e = np.array(pairs).T
-        return {
-            "local": z["grid"][r, e],
-            "velocity": z["velocity"][r, e],
-            "action": z["action"][r, e],
-        }
-
-    return take(train), take(test)
+    ``1 - held`` and the oldest ``held`` of each env stream."""
+    parts = ([], [])
+    for stream in saved_demonstrations(path):
+        k = int(round(len(stream["action"]) * held))
+        parts[0].append({n: x[k:] for n, x in stream.items()})
+        parts[1].append({n: x[:k] for n, x in stream.items()})
+    train, test = ({"local" if n == "grid" else n: np.concatenate([p[n] for p in part])
+                    for n in ("grid", "velocity", "action")} for part in parts)  # fmt: skip
+    if not len(train["action"]) or not len(test["action"]):
+        n = len(train["action"]) + len(test["action"])
+        raise SystemExit(f"{path}: too few demonstration transitions to split ({n})")
+    return train, test
 
 
 def episode_split(d: dict, held: float = 0.2) -> tuple[dict, dict]:
@@ -168,8 +146,11 @@ def clone(x: np.ndarray, d: dict, steps: int, pad: int, seed: int) -> QNetwork:
 
 def fit(args) -> dict:
     torch.set_num_threads(1)
-    src = np.load(args.train)
-    train, held = replay_split(args.train) if "demo" in src.files else episode_split(dict(src))
+    with np.load(args.train) as src:
+        is_replay = "demo" in src.files
+    train, held = (
+        replay_split(args.train) if is_replay else episode_split(dict(np.load(args.train)))
+    )
     test = dict(np.load(args.test))
     out = {"train": args.train, "test": args.test, "steps": args.steps, "seed": args.seed,
            "train_states": len(train["action"]), "held_out_states": len(held["action"]),

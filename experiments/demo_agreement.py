@@ -24,12 +24,13 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-import torch
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
+from fireugv.agent.demo import expert_steps
 from fireugv.agent.dqn import obs_to_arrays
 from fireugv.agent.policy import DQNPolicy
+from fireugv.agent.replay import saved_demonstrations
 from fireugv.sim.mapfile import held_out
 from fireugv.types import Action
 
@@ -37,17 +38,10 @@ N_ACTIONS = len(Action)
 
 
 def greedy(pol: DQNPolicy, grid: np.ndarray, velocity: np.ndarray, chunk: int = 512) -> np.ndarray:
-    """The policy's greedy actions [N] for uint8 grids [N, 2, G, G], over its shield's allowed
-    actions."""
-    qs = []
-    with torch.no_grad():
-        for i in range(0, len(grid), chunk):
-            g, v = torch.from_numpy(grid[i : i + chunk]), torch.from_numpy(velocity[i : i + chunk])
-            qs.append(pol.net(g, v).numpy())
-    q = np.concatenate(qs) if qs else np.zeros((0, N_ACTIONS), np.float32)
-    if pol.shield is not None:
-        q = np.where(pol.shield.allowed(grid), q, -np.inf)
-    return q.argmax(axis=1)
+    """``pol.greedy`` over [N] states, ``chunk`` at a time."""
+    parts = [pol.greedy(grid[i : i + chunk], velocity[i : i + chunk])
+             for i in range(0, len(grid), chunk)]  # fmt: skip
+    return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
 
 
 def agreement(expert: np.ndarray, chosen: np.ndarray) -> dict:
@@ -65,33 +59,24 @@ def agreement(expert: np.ndarray, chosen: np.ndarray) -> dict:
 def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg: AStarConfig):
     """(grid, velocity, A* action) at every state of ``episodes`` A*-driven episodes."""
     env = gym.make("FireUGV-v0", maps=maps, config=pol.config.env)
-    astar = AStarPolicy(astar_cfg)
-    grids, vels, acts = [], [], []
-    for ep in range(episodes):
-        obs, _ = env.reset(seed=seed + ep)
-        astar.reset()
-        while True:
-            a = astar.act(obs, env.unwrapped.belief())
-            g, v = obs_to_arrays(obs)
-            grids.append(g[0]), vels.append(v[0]), acts.append(a)
-            obs, _, term, trunc, _ = env.step(a)
-            if term or trunc:
-                break
+    seeds = range(seed, seed + episodes)
+    steps = [
+        (*obs_to_arrays(obs), a) for obs, _, a in expert_steps(env, AStarPolicy(astar_cfg), seeds)
+    ]
     env.close()
-    return np.array(grids), np.array(vels), np.array(acts, dtype=np.int64)
+    grid, vel, act = zip(*steps)
+    return np.concatenate(grid), np.concatenate(vel), np.array(act, dtype=np.int64)
 
 
 def replay_demos(path: str, n: int, seed: int):
     """(grid, velocity, action) of up to ``n`` demonstration transitions of a saved replay."""
-    z = np.load(path)
-    ready, demo = z["ready"].reshape(-1), z["demo"].reshape(-1)
-    idx = np.flatnonzero(ready & demo)
-    if not len(idx):
+    streams = saved_demonstrations(path)
+    d = {k: np.concatenate([s[k] for s in streams]) for k in ("grid", "velocity", "action")}
+    if not len(d["action"]):
         raise SystemExit(f"{path}: the replay holds no demonstration transitions")
-    idx = np.sort(np.random.default_rng(seed).choice(idx, min(n, len(idx)), replace=False))
-    size = z["grid"].shape[-1]
-    return (z["grid"].reshape(-1, 2, size, size)[idx], z["velocity"].reshape(-1, 2)[idx],
-            z["action"].reshape(-1)[idx])  # fmt: skip
+    idx = np.sort(np.random.default_rng(seed).choice(len(d["action"]), min(n, len(d["action"])),
+                                                     replace=False))  # fmt: skip
+    return d["grid"][idx], d["velocity"][idx], d["action"][idx]
 
 
 def main(argv: list[str] | None = None) -> dict:

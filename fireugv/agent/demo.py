@@ -22,6 +22,21 @@ import numpy as np
 from .astar import AStarPolicy
 
 
+def expert_steps(env: gym.Env, expert, seeds):
+    """Yield ``(observation, belief, action)`` at every step of the episodes ``expert`` (an
+    ``act(obs, belief)`` policy such as ``AStarPolicy``) drives in ``env``, one per seed."""
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        expert.reset()
+        while True:
+            belief = env.unwrapped.belief()
+            a = expert.act(obs, belief)
+            yield obs, belief, a
+            obs, _, terminated, truncated, _ = env.step(a)
+            if terminated or truncated:
+                break
+
+
 class ExpertDemos(gym.Wrapper):
     def __init__(self, env: gym.Env, fraction: float, until: int = 0, seed: int = 0):
         super().__init__(env)

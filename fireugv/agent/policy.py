@@ -83,13 +83,17 @@ class DQNPolicy:
         for name, x in (("occupancy/heat", grid), ("velocity", vel)):
             if not np.all(np.isfinite(x)):
                 raise FireUGVError(f"DQNPolicy: the observation's {name} holds NaN or inf")
-        allowed = None if self.shield is None else self.shield.allowed(grid)
         if self.rng.random() < self.epsilon:
-            if allowed is None:
+            if self.shield is None:
                 return int(self.rng.integers(5))
-            return int(self.shield.random_actions(allowed, self.rng)[0])
+            return int(self.shield.random_actions(self.shield.allowed(grid), self.rng)[0])
+        return int(self.greedy(grid, vel)[0])
+
+    def greedy(self, grid: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+        """Greedy actions [B] for a batch (uint8 grids [B, 2, G, G], velocities [B, 2] float32),
+        among those the shield allows."""
         with torch.no_grad():
-            q = self.net(torch.from_numpy(grid), torch.from_numpy(vel)).numpy()
-        if allowed is not None:
-            q = np.where(allowed, q, -np.inf)
-        return int(q.argmax(axis=1)[0])
+            q = self.net(torch.from_numpy(grid), torch.from_numpy(velocity)).numpy()
+        if self.shield is not None:
+            q = np.where(self.shield.allowed(grid), q, -np.inf)
+        return q.argmax(axis=1)
