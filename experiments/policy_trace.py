@@ -2,10 +2,16 @@
 
     python experiments/policy_trace.py runs/main/main_s0/best.pt [--maps maps/val] [--episodes 4]
                                        [--curriculum] [--seed 1000] [--shield]
+    python experiments/policy_trace.py astar [--config configs/main.yaml] ...
+
+``astar`` traces the A* baseline instead, in the env of ``--config``, for a side-by-side.
 
 Runs the policy in the env it was trained in (``--curriculum``: with the run's near-fire training
 spawns) and prints one line per episode: map, steps, return, how often each action was taken,
-whether it reached a fire, fires put out, collisions, and the sum of each reward term. This is how
+whether it reached a fire, fires put out, collisions, the sum of each reward term, and when its heat
+grid first held a fire (a cell at A*'s ``heat_threshold``) with the path distance to the nearest
+burning fire then, its least afterwards and at the end: whether a failure is not finding a fire or
+not going to one it found. This is how
 the failure cases in ``results/README.md`` and ``results/dev_runs/`` were read (standing still,
 left-right dithering, spraying in place). ``--shield`` puts the forward shield
 (``fireugv.agent.shield``) on a policy trained without one, to see what the shield alone changes.
@@ -19,44 +25,89 @@ import collections
 import gymnasium as gym
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
+from fireugv.agent.astar import AStarConfig, AStarPolicy
 from fireugv.agent.policy import DQNPolicy
 from fireugv.agent.shield import ForwardShield
-from fireugv.train import training_env_config
+from fireugv.reward import nearest_fire_distance
+from fireugv.train import load_run_config, training_env_config
 from fireugv.types import Action
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("policy")
+    ap.add_argument("policy", help="a checkpoint .pt, or astar")
+    ap.add_argument("--config", default="configs/main.yaml", help="astar's env (default: main's)")
     ap.add_argument("--maps", default="maps/val")
     ap.add_argument("--episodes", type=int, default=4)
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--curriculum", action="store_true", help="the run's near-fire training spawns")
     ap.add_argument(
-        "--shield", action="store_true", help="the forward shield on, whatever its config"
+        "--shield", action="store_true", help="the forward shield on a DQN, whatever its config"
     )
-    args = ap.parse_args()
-    pol = DQNPolicy(args.policy)
-    if args.shield:
-        obs_cfg = pol.config.env.observation
-        pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell)
-    cfg = training_env_config(pol.config) if args.curriculum else pol.config.env
+    args = ap.parse_args(argv)
+    if args.policy == "astar":
+        pol, config = AStarPolicy(), load_run_config(args.config)
+    else:
+        pol = DQNPolicy(args.policy)
+        config = pol.config
+        if args.shield:
+            obs_cfg = config.env.observation
+            pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell)
+    cfg = training_env_config(config) if args.curriculum else config.env
     env = gym.make("FireUGV-v0", maps=args.maps, config=cfg)
+    rows = []
     for ep in range(args.episodes):
-        obs, info = env.reset(seed=args.seed + ep)
-        acts, terms, ret = collections.Counter(), collections.Counter(), 0.0
-        while True:
-            a = pol.act(obs)
-            acts[Action(a).name] += 1
-            obs, r, term, trunc, info = env.step(a)
-            ret += r
-            terms.update(info["reward_terms"])
-            if term or trunc:
-                break
-        print(f"{info['map']}: {info['step']} steps, return {ret:.1f}, actions {dict(acts)}, "
-              f"reached {info['reached_fire']}, put out {info['extinguished']}/{info['fires']}, "
-              f"collisions {info['collisions']}, terms {({k: round(v, 1) for k, v in terms.items()})}")  # fmt: skip
+        row = trace(env, pol, args.seed + ep)
+        print(line(row))
+        rows.append(row)
     env.close()
+    return rows
+
+
+def trace(env, pol, seed: int) -> dict:
+    """One episode: its final info, action counts, return, reward-term sums and fire sighting."""
+    obs, info = env.reset(seed=seed)
+    pol.reset()
+    acts, terms, ret = collections.Counter(), collections.Counter(), 0.0
+    seen, after = None, []
+    while True:
+        a = pol.act(obs, env.unwrapped.belief())
+        acts[Action(a).name] += 1
+        obs, r, term, trunc, info = env.step(a)
+        ret += r
+        terms.update(info["reward_terms"])
+        seen = fire_sighting(env.unwrapped, info, seen, after)
+        if term or trunc:
+            break
+    return {"info": info, "actions": dict(acts), "return": ret, "terms": dict(terms),
+            "seen": seen, "after": after}  # fmt: skip
+
+
+def fire_sighting(env, info: dict, seen, after: list):
+    """(step, path distance) of the first step the heat grid holds a cell at A*'s threshold while a
+    fire burns, else ``seen``; from then on the path distance to the nearest burning fire (the
+    reward's) is appended to ``after`` each step until no fire burns."""
+    if info["burning"] == 0:
+        return seen
+    d = nearest_fire_distance(env.truth, env.distance)
+    if seen is None and env.heat.as_uint8().max() >= AStarConfig.heat_threshold:
+        seen = (info["step"], d)
+    if seen is not None:
+        after.append(d)
+    return seen
+
+
+def line(row: dict) -> str:
+    info, seen, after = row["info"], row["seen"], row["after"]
+    found = "never held fire-level heat" if seen is None else (
+        f"held fire-level heat from step {seen[0]} at {seen[1]:.1f} m, nearest after "
+        f"{min(after):.1f} m, at the end {after[-1]:.1f} m"
+    )  # fmt: skip
+    terms = {k: round(v, 1) for k, v in row["terms"].items()}
+    return (f"{info['map']}: {info['step']} steps, return {row['return']:.1f}, "
+            f"actions {row['actions']}, reached {info['reached_fire']}, "
+            f"put out {info['extinguished']}/{info['fires']}, collisions {info['collisions']}, "
+            f"terms {terms}; heat grid {found}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -255,3 +255,27 @@ def test_bc_probe_shift_moves_each_grid_by_at_most_its_pad():
     for i in range(2):
         crops = [padded[i, :, y : y + 8, x : x + 8] for y in range(3) for x in range(3)]
         assert any(np.array_equal(out[i], c) for c in crops)
+
+
+def test_policy_trace_finds_when_a_fire_was_first_held_and_how_close_the_robot_got(tmp_path):
+    mod = runpy.run_path(str(ROOT / "experiments" / "policy_trace.py"))
+    sight = mod["fire_sighting"]
+    after: list = []
+    # no fire burning: nothing read from the env, nothing recorded
+    assert sight(None, {"burning": 0, "step": 1}, None, after) is None and after == []
+    assert sight(None, {"burning": 0, "step": 9}, (3, 2.0), after) == (3, 2.0) and after == []
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    preset = tmp_path / "env.yaml"
+    preset.write_text(
+        yaml.safe_dump({"env": {"max_steps": 80, "mapping": {"pose": "ground_truth"}}})
+    )
+    rows = mod["main"](["astar", "--config", str(preset), "--maps", str(maps), "--episodes", "1"])
+    (row,) = rows
+    step, d0 = row["seen"]  # the fire 3 m ahead is in the camera's view from the start
+    assert step <= 4 and 2.0 < d0 < 3.5
+    assert row["info"]["reached_fire"] and min(row["after"]) < 1.0
+    assert len(row["after"]) <= row["info"]["step"] - step + 1
+    assert sum(row["actions"].values()) == row["info"]["step"]
+    assert "heat grid held fire-level heat from step" in mod["line"](row)
