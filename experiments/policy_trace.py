@@ -23,6 +23,7 @@ import argparse
 import collections
 
 import gymnasium as gym
+import numpy as np
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.astar import AStarConfig, AStarPolicy
@@ -76,22 +77,25 @@ def trace(env, pol, seed: int) -> dict:
         obs, r, term, trunc, info = env.step(a)
         ret += r
         terms.update(info["reward_terms"])
-        seen = fire_sighting(env.unwrapped, info, seen, after)
+        seen = fire_sighting(env.unwrapped, info, seen, after, obs["heat"])
         if term or trunc:
             break
     return {"info": info, "actions": dict(acts), "return": ret, "terms": dict(terms),
             "seen": seen, "after": after}  # fmt: skip
 
 
-def fire_sighting(env, info: dict, seen, after: list):
-    """(step, path distance) of the first step the heat grid holds a cell at A*'s threshold while a
-    fire burns, else ``seen``; from then on the path distance to the nearest burning fire (the
-    reward's) is appended to ``after`` each step until no fire burns."""
+def fire_sighting(env, info: dict, seen, after: list, crop: np.ndarray):
+    """(step, path distance, the heat crop's hottest pixel, its pixels at the threshold) of the
+    first step the heat grid holds a cell at A*'s threshold while a fire burns, else ``seen``; from
+    then on the path distance to the nearest burning fire (the reward's) is appended to ``after``
+    each step until no fire burns. The crop (0.125 m, bilinear) can show a lone 0.1 m grid cell
+    below the threshold."""
     if info["burning"] == 0:
         return seen
     d = nearest_fire_distance(env.truth, env.distance)
-    if seen is None and env.heat.as_uint8().max() >= AStarConfig.heat_threshold:
-        seen = (info["step"], d)
+    hot = AStarConfig.heat_threshold
+    if seen is None and env.heat.as_uint8().max() >= hot:
+        seen = (info["step"], d, int(crop.max()), int((crop >= hot).sum()))
     if seen is not None:
         after.append(d)
     return seen
@@ -100,7 +104,8 @@ def fire_sighting(env, info: dict, seen, after: list):
 def line(row: dict) -> str:
     info, seen, after = row["info"], row["seen"], row["after"]
     found = "never held fire-level heat" if seen is None else (
-        f"held fire-level heat from step {seen[0]} at {seen[1]:.1f} m, nearest after "
+        f"held fire-level heat from step {seen[0]} at {seen[1]:.1f} m (heat crop max {seen[2]}, "
+        f"{seen[3]} pixels at {AStarConfig.heat_threshold}), nearest after "
         f"{min(after):.1f} m, at the end {after[-1]:.1f} m"
     )  # fmt: skip
     terms = {k: round(v, 1) for k, v in row["terms"].items()}

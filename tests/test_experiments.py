@@ -262,8 +262,9 @@ def test_policy_trace_finds_when_a_fire_was_first_held_and_how_close_the_robot_g
     sight = mod["fire_sighting"]
     after: list = []
     # no fire burning: nothing read from the env, nothing recorded
-    assert sight(None, {"burning": 0, "step": 1}, None, after) is None and after == []
-    assert sight(None, {"burning": 0, "step": 9}, (3, 2.0), after) == (3, 2.0) and after == []
+    assert sight(None, {"burning": 0, "step": 1}, None, after, None) is None and after == []
+    assert sight(None, {"burning": 0, "step": 9}, (3, 2.0, 99, 0), after, None) == (3, 2.0, 99, 0)
+    assert after == []
     maps = tmp_path / "maps"
     maps.mkdir()
     (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
@@ -273,8 +274,8 @@ def test_policy_trace_finds_when_a_fire_was_first_held_and_how_close_the_robot_g
     )
     rows = mod["main"](["astar", "--config", str(preset), "--maps", str(maps), "--episodes", "1"])
     (row,) = rows
-    step, d0 = row["seen"]  # the fire 3 m ahead is in the camera's view from the start
-    assert step <= 4 and 2.0 < d0 < 3.5
+    step, d0, top, pixels = row["seen"]  # the fire 3 m ahead is in the camera's view from the start
+    assert step <= 4 and 2.0 < d0 < 3.5 and 0 < top <= 255 and 0 <= pixels < 64 * 64
     assert row["info"]["reached_fire"] and min(row["after"]) < 1.0
     assert len(row["after"]) <= row["info"]["step"] - step + 1
     assert sum(row["actions"].values()) == row["info"]["step"]
