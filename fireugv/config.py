@@ -329,6 +329,11 @@ class ObservationConfig:
     """project remembered heat outside the window onto its border along its bearing"""
     heat_threshold: float = 0.5
     """[-] heat-grid probability above which a cell outside the window shows on the border"""
+    heat_crop: str = "linear"
+    """how a heat-crop pixel reads the grid: "linear" (bilinear at its centre) or "max" (bilinear
+    over the grid's maximum within a pixel's half-diagonal, so a lone hot cell keeps its full heat
+    in at least one pixel): "linear" 0.125 m pixels over 0.1 m cells show a fire first seen as 0-3
+    pixels at A*'s threshold (results/policy_trace)"""
 
 
 @dataclass(frozen=True)

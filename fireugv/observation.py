@@ -15,10 +15,12 @@ import cv2
 import numpy as np
 
 from .config import ObservationConfig
+from .errors import ConfigError
 from .geometry import Pose2
 from .grid import GridSpec
 
 UNKNOWN = 128  # occupancy value of never-seen cells (and of everything beyond the grid)
+HEAT_CROPS = ("linear", "max")
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,6 +39,10 @@ class ObservationBuilder:
     """Builds ``Observation``s from the belief grids and the estimated pose."""
 
     def __init__(self, cfg: ObservationConfig):
+        if cfg.heat_crop not in HEAT_CROPS:
+            raise ConfigError(
+                f"env.observation.heat_crop: {cfg.heat_crop!r} is not one of {', '.join(HEAT_CROPS)}"
+            )
         self.cfg = cfg
         n = cfg.size
         # border pixels and their bearings from the centre [rad], for remembered heat
@@ -72,10 +78,20 @@ class ObservationBuilder:
               velocity: tuple[float, float]) -> Observation:  # fmt: skip
         """Observation from uint8 grids over ``spec`` (map frame), the estimated pose and (v, w)."""
         occ = self.crop(occupancy_u8, spec, pose, UNKNOWN)
-        heat = self.crop(heat_u8, spec, pose, 0)
+        heat = self.crop(self._footprint_max(heat_u8, spec), spec, pose, 0)
         if self.cfg.border_heat:
             self._border(heat, heat_u8, spec, pose)
         return Observation(occ, heat, np.asarray(velocity, dtype=np.float32))
+
+    def _footprint_max(self, heat_u8: np.ndarray, spec: GridSpec) -> np.ndarray:
+        """``heat_u8`` itself ("linear"), or ("max") each cell's maximum over the cells within a
+        crop pixel's half-diagonal ``h`` of it. Every point lies within ``h`` of some pixel centre
+        at any heading, so a lone hot cell then shows at full heat in at least one crop pixel (the
+        four cells bilinear sampling reads there all hold it) instead of averaged with cold ones."""
+        if self.cfg.heat_crop == "linear":
+            return heat_u8
+        k = 2 * math.ceil(self.cfg.cell * math.sqrt(0.5) / spec.resolution) + 1
+        return cv2.dilate(heat_u8, np.ones((k, k), np.uint8))
 
     def _border(self, crop: np.ndarray, heat_u8: np.ndarray, spec: GridSpec, pose: Pose2) -> None:
         """Draw heat believed outside the window on the border pixel along its bearing."""

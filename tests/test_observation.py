@@ -77,3 +77,31 @@ def test_deterministic():
     c = b.build(occ, heat, SPEC, Pose2(0.3, -0.2, 0.7), (0.2, -0.3))
     np.testing.assert_array_equal(a.occupancy, c.occupancy)
     np.testing.assert_array_equal(a.heat, c.heat)
+
+
+def test_heat_crop_max_keeps_a_lone_hot_cell_at_full_heat_at_any_pose():
+    import dataclasses
+
+    import pytest
+
+    from fireugv.errors import ConfigError
+
+    linear = ObservationBuilder(ObservationConfig())
+    peak = ObservationBuilder(dataclasses.replace(ObservationConfig(), heat_crop="max"))
+    occ = np.full(SPEC.shape, UNKNOWN, np.uint8)
+    rng = np.random.default_rng(0)
+    lows = []
+    for _ in range(40):
+        heat = np.zeros(SPEC.shape, np.uint8)
+        row, col = rng.integers(180, 220, size=2)  # one 0.1 m cell within 2 m of the robot
+        heat[row, col] = 200
+        pose = Pose2(*rng.uniform(-0.3, 0.3, size=2), rng.uniform(-math.pi, math.pi))
+        a = linear.build(occ, heat, SPEC, pose, (0.0, 0.0)).heat
+        b = peak.build(occ, heat, SPEC, pose, (0.0, 0.0)).heat
+        lows.append(a.max())
+        assert b.max() == 200, "the hot cell at full heat in at least one pixel"
+        assert (b >= 150).sum() >= (a >= 150).sum() and (b > 0).sum() <= 16
+        assert heat.sum() == 200, "the belief grid itself is left alone"
+    assert min(lows) < 150, "bilinear pixels do average a lone cell below A*'s threshold"
+    with pytest.raises(ConfigError, match="env.observation.heat_crop: 'mean' is not one of"):
+        ObservationBuilder(dataclasses.replace(ObservationConfig(), heat_crop="mean"))
