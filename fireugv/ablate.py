@@ -108,7 +108,8 @@ def plan_run(run: Run) -> Plan:
             step = int(load_checkpoint(last)["step"])
         except FireUGVError as e:
             return Plan("refuse", 0, str(e))
-        if step == run.steps:
+        # a vector step adds n_envs steps, so a finished run can end up to n_envs - 1 past its budget
+        if run.steps <= step < run.steps + run.cfg.train.n_envs:
             return Plan("skip", step)
         if step < run.steps:
             return Plan("resume", step)

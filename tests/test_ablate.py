@@ -122,6 +122,22 @@ def test_a_rerun_skips_finished_runs_and_resumes_unfinished_ones(grid, tiny_maps
     assert [(r["step"], r["action"]) for r in rep["runs"]] == [(60, "skip"), (80, "resume")]
 
 
+def test_a_run_that_ended_a_vector_step_past_its_budget_is_finished(tiny_maps, tmp_path, capsys):
+    """Two env workers step 2 at a time: a budget of 31 ends at 32, which a rerun must skip (it
+    refused such runs as "more than its budget"); a run 2 or more past it is still refused."""
+    out = tmp_path / "out"
+    two = preset(tmp_path, "two", tiny_maps, steps=31, n_envs=2, learning_starts=8)
+    assert main(["ablate", "--configs", two, "--seeds", "0", "--out", str(out)]) == 0
+    assert load_checkpoint(out / "two_s0" / "checkpoints" / "last.pt")["step"] == 32
+    capsys.readouterr()
+    assert main(["ablate", "--configs", two, "--seeds", "0", "--out", str(out)]) == 0
+    assert "two_s0: finished already (32 of 31 steps), skipped" in capsys.readouterr().out
+    assert (
+        main(["ablate", "--configs", two, "--seeds", "0", "--out", str(out), "--steps", "30"]) == 1
+    )
+    assert "trained to 32 steps, more than its budget 30" in capsys.readouterr().out
+
+
 def test_an_evaluation_is_reused_until_its_policy_file_changes(grid, tiny_maps):
     run = grid["out"] / "per_s0"
     job = ablate.EvalJob("per_s0", str(run / "best.pt"), str(tiny_maps), 1, 0,
