@@ -1,4 +1,4 @@
-# the config results/runs/main/main_s0/best.pt was trained with (fireugv train --config this file reproduces it)
+# the config results/runs/main/main_s2/best.pt was trained with (fireugv train --config this file reproduces it)
 env:
   sim:
     physics:
@@ -188,7 +188,7 @@ learner:
   threads: 1
 train:
   steps: 300000
-  seed: 0
+  seed: 2
   maps: maps/train
   eval_maps: maps/val
   spawn_near_fire: 0.5
