@@ -1,13 +1,16 @@
 """Choose the policy to ship on maps/val (never maps/test) and copy it into ``models/``.
 
     python experiments/ship_policy.py [--grid results/runs/main] [--episodes 30] [--out models]
+                                      [--variant main]
 
-Candidates: every ``main_s<seed>/best.pt`` in ``--grid`` (each already the best of its run's periodic
-evaluations on maps/val) and each run's final policy (``checkpoints/last.pt``, in a run folder; a run
-kept by ``keep_runs.py`` has ``best.pt`` only). Each is evaluated on
-maps/val, episodes with seeds 200000 .. 200000 + N - 1 (not the periodic evaluation's 100000.., so the
-choice is not made on the episodes that picked ``best.pt``), and ranked by extinguishing success, then
-navigation success, then mean TTE with failures at the limit (lower is better), then return. The winner goes to
+Candidates: every ``<variant>_s<seed>/best.pt`` in ``--grid`` (each already the best of its run's
+periodic evaluations on maps/val) and each run's final policy (``checkpoints/last.pt``, in a run
+folder; a run kept by ``keep_runs.py`` has ``best.pt`` only). ``--variant main_maxheat --out /tmp/x``
+ranks another preset's runs on the same episodes without touching ``models/``. Each is evaluated on
+maps/val, episodes with seeds 200000 .. 200000 + N - 1 (not the periodic evaluation's 100000.., so
+the choice is not made on the episodes that picked ``best.pt``), and ranked by extinguishing
+success, then navigation success, then mean TTE with failures at the limit (lower is better), then
+return. The winner goes to
 ``--out/fireugv_dqn.pt`` (its weights and its run's config, the checkpoint format
 ``fireugv evaluate --policy`` reads), its config to ``--out/fireugv_dqn.yaml``, and the ranking with
 the winner's provenance (run, seed, step, commit, SHA-256) to ``--out/README.md``.
@@ -32,9 +35,9 @@ VAL_SEED = 200_000
 POLICY_KEYS = ("format", "net", "config", "step", "version", "commit", "eval")
 
 
-def candidates(grid: Path) -> list[Path]:
+def candidates(grid: Path, variant: str = "main") -> list[Path]:
     out = []
-    for run in sorted(grid.glob("main_s*")):
+    for run in sorted(grid.glob(f"{variant}_s*")):
         out += [p for p in (run / "best.pt", run / "checkpoints" / "last.pt") if p.is_file()]
     return out
 
@@ -43,6 +46,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid", default="results/runs/main",
                     help="runs of configs/main.yaml: a fireugv ablate folder or its kept runs")  # fmt: skip
+    ap.add_argument("--variant", default="main",
+                    help="the preset stem of the runs to choose from: --grid/<variant>_s<seed>/")  # fmt: skip
     ap.add_argument("--maps", default="maps/val")
     ap.add_argument("--episodes", type=int, default=30)
     ap.add_argument("--workers", type=int, default=2)
@@ -54,11 +59,10 @@ def main() -> int:
     if held_out(args.maps):
         print("the shipped policy is chosen on maps/val, never on maps/test")
         return 2
-    pols = candidates(Path(args.grid))
+    pols = candidates(Path(args.grid), args.variant)
     if not pols:
-        print(
-            f"no policies in {args.grid}/main_s*/: train configs/main.yaml first (experiments/README.md)"
-        )
+        print(f"no policies in {args.grid}/{args.variant}_s*/: train configs/{args.variant}.yaml "
+              "first (experiments/README.md)")  # fmt: skip
         return 1
     rows = []
     for p in pols:
@@ -94,7 +98,7 @@ def main() -> int:
         "`fireugv evaluate --policy models/fireugv_dqn.pt --vs astar --maps maps/test`.",
         "",
         f"Chosen on {args.maps} (never maps/test) by `python experiments/ship_policy.py --grid {args.grid} "
-        f"--episodes {args.episodes}`: {args.episodes} episodes each, seeds {VAL_SEED}..{VAL_SEED + args.episodes - 1}, "
+        f"{'' if args.variant == 'main' else f'--variant {args.variant} '}--episodes {args.episodes}`: {args.episodes} episodes each, seeds {VAL_SEED}..{VAL_SEED + args.episodes - 1}, "
         "ranked by extinguishing, then navigation success, then TTE (failures at the limit), then return.",
         "",
         f"- source: `{win['policy']}` (seed {win['seed']}, step {win['step']:,}), commit {ck.get('commit')}",

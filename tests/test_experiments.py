@@ -68,6 +68,14 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     assert yaml.safe_load((models / "fireugv_dqn.yaml").read_text())["train"]["steps"] == 60
     text = (models / "README.md").read_text()
     assert text.count("| `") == 4  # 2 seeds x (best.pt, final policy)
+    # another preset's runs (a candidate config compared on the same maps/val episodes)
+    other = tmp_path / "other"
+    assert script("ship_policy.py", "--grid", str(tmp_path / "abl"), "--variant", "main", "--maps", str(maps),
+                  monkeypatch=monkeypatch) == 1  # fmt: skip
+    assert script("ship_policy.py", "--grid", str(tmp_path / "abl"), "--variant", "no_per", "--maps", str(maps),
+                  "--episodes", "1", "--workers", "1", "--out", str(other), "--work", str(tmp_path / "sel2"),
+                  monkeypatch=monkeypatch) == 0  # fmt: skip
+    assert DQNPolicy(other / "fireugv_dqn.pt").config.replay.kind == "uniform"
 
     # the finished runs kept small for git (no checkpoints) read like the runs themselves
     kept = tmp_path / "kept"
