@@ -92,12 +92,13 @@ def fire_sighting(env, info: dict, seen, after: list, crop: np.ndarray):
     below the threshold."""
     if info["burning"] == 0:
         return seen
-    d = nearest_fire_distance(env.truth, env.distance)
     hot = AStarConfig.heat_threshold
-    if seen is None and env.heat.as_uint8().max() >= hot:
+    if seen is None and env.heat.as_uint8().max() < hot:
+        return None  # the path distance is needed only from the sighting on
+    d = nearest_fire_distance(env.truth, env.distance)
+    if seen is None:
         seen = (info["step"], d, int(crop.max()), int((crop >= hot).sum()))
-    if seen is not None:
-        after.append(d)
+    after.append(d)
     return seen
 
 
