@@ -334,6 +334,11 @@ class ObservationConfig:
     over the grid's maximum within a pixel's half-diagonal, so a lone hot cell keeps its full heat
     in at least one pixel): "linear" 0.125 m pixels over 0.1 m cells show a fire first seen as 0-3
     pixels at A*'s threshold (results/policy_trace)"""
+    border_search: bool = False
+    """mark on the heat crop's border the bearing at which the shortest known-free path to the
+    nearest floor still to search (a frontier, or floor the camera never looked at) leaves the
+    window (``fireugv.mapping.frontier``), with that floor's heat: beyond the window the agent
+    otherwise has no memory of where it has not searched"""
 
 
 @dataclass(frozen=True)

@@ -188,7 +188,7 @@ class FireUGVEnv(gym.Env):
             )
             self._searched_now = self.heat.new_searched
         obs = self.builder.build(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
-                                 self.pose_estimate, (odom.v, odom.w))  # fmt: skip
+                                 self.pose_estimate, (odom.v, odom.w), self.heat.searched)  # fmt: skip
         return obs.as_dict()
 
     def _fire_distance(self, index: int):

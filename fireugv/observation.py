@@ -3,7 +3,8 @@
 Crop pixel ``(row, col)`` of a ``size x size`` crop with cell ``c`` sits at robot-frame
 ``x = (size/2 - row - 0.5) c`` (ahead) and ``y = (size/2 - col - 0.5) c`` (left): the robot is at
 the centre facing the top. Heat believed outside the window is drawn on the window's border along
-its bearing, so the agent keeps a direction to remembered fires.
+its bearing, so the agent keeps a direction to remembered fires; optionally
+(``border_search``) so is the way to the nearest floor still to search.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from .config import ObservationConfig
 from .errors import ConfigError
 from .geometry import Pose2
 from .grid import GridSpec
+from .mapping.frontier import search_exit
 
 UNKNOWN = 128  # occupancy value of never-seen cells (and of everything beyond the grid)
 HEAT_CROPS = ("linear", "max")
@@ -75,13 +77,37 @@ class ObservationBuilder:
                               borderMode=cv2.BORDER_CONSTANT, borderValue=outside)  # fmt: skip
 
     def build(self, occupancy_u8: np.ndarray, heat_u8: np.ndarray, spec: GridSpec, pose: Pose2,
-              velocity: tuple[float, float]) -> Observation:  # fmt: skip
-        """Observation from uint8 grids over ``spec`` (map frame), the estimated pose and (v, w)."""
+              velocity: tuple[float, float], searched: np.ndarray | None = None) -> Observation:  # fmt: skip
+        """Observation from uint8 grids over ``spec`` (map frame), the estimated pose and (v, w);
+        ``searched`` (bool, on ``spec``: cells the camera looked at) is needed for ``border_search``."""
         occ = self.crop(occupancy_u8, spec, pose, UNKNOWN)
         heat = self.crop(self._footprint_max(heat_u8, spec), spec, pose, 0)
         if self.cfg.border_heat:
             self._border(heat, heat_u8, spec, pose)
+        if self.cfg.border_search:
+            if searched is None:
+                raise ValueError("border_search needs the heat grid's searched mask")
+            self._border_search(heat, occupancy_u8, heat_u8, searched, spec, pose)
         return Observation(occ, heat, np.asarray(velocity, dtype=np.float32))
+
+    def _border_search(self, crop: np.ndarray, occupancy_u8: np.ndarray, heat_u8: np.ndarray,
+                       searched: np.ndarray, spec: GridSpec, pose: Pose2) -> None:  # fmt: skip
+        """Mark the border pixel where the way to the nearest floor still to search leaves the
+        window, with the heat the grid holds at that floor (unsearched floor is faint heat)."""
+        half = self.cfg.size * self.cfg.cell / 2
+        found = search_exit(occupancy_u8, searched, spec, pose, half)
+        if found is None:
+            return
+        (ex, ey), goal = found
+        (gr, gc), _ = spec.world_to_cell(np.array(goal))
+        fwd, left = Pose2(pose.x, pose.y, pose.yaw).inverse().transform(np.array([ex, ey]))
+        r, c = self._ring_pixels(np.array([math.atan2(left, fwd)]))[0]
+        crop[r, c] = max(crop[r, c], heat_u8[gr, gc])
+
+    def _ring_pixels(self, bearing: np.ndarray) -> np.ndarray:
+        """(N, 2) (row, col) of the border pixels nearest each bearing [rad] from the centre."""
+        gap = np.abs((self._ring_bearing[None, :] - bearing[:, None] + np.pi) % (2 * np.pi) - np.pi)
+        return self._ring[np.argmin(gap, axis=1)]
 
     def _footprint_max(self, heat_u8: np.ndarray, spec: GridSpec) -> np.ndarray:
         """``heat_u8`` itself ("linear"), or ("max") each cell's maximum over the cells within a
@@ -109,7 +135,5 @@ class ObservationBuilder:
             return
         bearing = np.arctan2(rel[out, 1], rel[out, 0])
         value = heat_u8[rc[out, 0], rc[out, 1]]
-        gap = np.abs((self._ring_bearing[None, :] - bearing[:, None] + np.pi) % (2 * np.pi) - np.pi)
-        nearest = np.argmin(gap, axis=1)
-        pix = self._ring[nearest]
+        pix = self._ring_pixels(bearing)
         np.maximum.at(crop, (pix[:, 0], pix[:, 1]), value)

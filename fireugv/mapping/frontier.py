@@ -1,0 +1,102 @@
+"""The way to the nearest floor still to search, as far as the observation window shows it.
+
+The agent's crops are an 8 m window. Beyond it, floor the camera never looked at is invisible to
+it, while the A* baseline plans to the nearest such floor over the whole map. ``search_exit`` finds
+where the shortest known-free path to that floor leaves the window, so the observation can mark
+its bearing on the crop's border (``observation.border_search``).
+
+The rules:
+
+1. **Grid.** The maps are pooled onto ``cell`` blocks: *blocked* where any map cell is occupied,
+   *unknown* where every map cell is, *known free* otherwise.
+2. **Goals** are known-free blocks next to unknown ones (frontiers) or with no searched map cell,
+   as A*'s exploration goals. Unsearched patches narrower than two blocks (specks, strips along
+   walls) and everything within ``skip`` of the robot (the camera cannot look down at it) are not.
+3. **Path.** A breadth-first wave from the robot's block over known-free blocks, 8-connected (a
+   diagonal counts one step: a bearing, not a length), up to ``reach``. The first goal it meets is
+   the nearest; walking back from it down the wave gives the path.
+4. **Exit.** The last block on that path, from the robot, that is outside the window. None when
+   the goal is inside the window (the crop shows it) or no goal is in reach.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from ..geometry import Pose2
+from ..grid import GridSpec
+
+FREE_U8, OCCUPIED_U8 = 90, 170  # occupancy thresholds, as the A* baseline's defaults
+NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
+
+
+def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, pose: Pose2,
+                half: float, cell: float = 0.3, skip: float = 0.8,
+                reach: float = 40.0) -> tuple[tuple[float, float], tuple[float, float]] | None:  # fmt: skip
+    """(exit, goal) world points, or None (rules in the module docstring).
+
+    ``occupancy_u8`` and ``searched`` (bool, cells the camera looked at) are on ``spec``; the
+    window is the square of half-side ``half`` [m] around ``pose``, aligned with its heading.
+    """
+    k = max(1, int(round(cell / spec.resolution)))
+    h, w = spec.height // k, spec.width // k
+    coarse = GridSpec(spec.origin_x, spec.origin_y, spec.resolution * k, w, h)
+    occ = np.ascontiguousarray(occupancy_u8)
+    blocked = _pool(occ >= OCCUPIED_U8, k, h, w, cv2.dilate)  # any cell of the block
+    unknown = _pool(cv2.inRange(occ, FREE_U8 + 1, OCCUPIED_U8 - 1), k, h, w, cv2.erode)  # every
+    free = (1 - blocked) & (1 - unknown)
+    (sr, sc), inside = coarse.world_to_cell(np.array([pose.x, pose.y]))
+    if not inside:
+        return None
+    free[sr, sc] = 1  # the robot stands on its block, whatever the map says
+    looked = _pool(searched, k, h, w, cv2.dilate)
+    fresh = cv2.morphologyEx(free & (1 - looked), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
+    goal = free & (cv2.dilate(unknown, np.ones((3, 3), np.uint8)) | fresh)
+    cv2.circle(goal, (int(sc), int(sr)), int(skip / coarse.resolution), 0, -1)
+
+    dist = np.full((h, w), -1, dtype=np.int32)
+    dist[sr, sc] = 0
+    wave = np.zeros((h, w), np.uint8)
+    wave[sr, sc] = 1
+    seen, kernel, hit = wave.copy(), np.ones((3, 3), np.uint8), None
+    for step in range(1, int(reach / coarse.resolution) + 1):
+        wave = cv2.dilate(wave, kernel) & free & ~seen
+        if not cv2.countNonZero(wave):
+            return None
+        dist[wave.astype(bool)] = step
+        seen |= wave
+        if cv2.countNonZero(wave & goal):
+            hit = tuple(np.argwhere(wave & goal)[0])
+            break
+    if hit is None:
+        return None
+
+    to_robot = Pose2(pose.x, pose.y, pose.yaw).inverse()
+
+    def outside(rc) -> bool:
+        fwd, left = to_robot.transform(coarse.cell_to_world(np.array(rc)))
+        return abs(fwd) > half or abs(left) > half
+
+    if not outside(hit):
+        return None
+    r, c = hit
+    last_out = hit
+    while dist[r, c] > 0:  # down the wave to the robot, one step at a time
+        r, c = next(
+            (r + dr, c + dc) for dr, dc in NEIGHBOURS
+            if 0 <= r + dr < h and 0 <= c + dc < w and dist[r + dr, c + dc] == dist[r, c] - 1
+        )  # fmt: skip
+        if outside((r, c)):
+            last_out = (r, c)
+        else:
+            break
+    exit_xy = coarse.cell_to_world(np.array(last_out))
+    goal_xy = coarse.cell_to_world(np.array(hit))
+    return (float(exit_xy[0]), float(exit_xy[1])), (float(goal_xy[0]), float(goal_xy[1]))
+
+
+def _pool(mask: np.ndarray, k: int, h: int, w: int, op) -> np.ndarray:
+    """(h, w) uint8 0/1: ``op`` (``cv2.dilate``: any, ``cv2.erode``: all) over each k x k block."""
+    m = (np.asarray(mask) != 0).view(np.uint8)
+    return op(m, np.ones((k, k), np.uint8), anchor=(0, 0))[: h * k : k, : w * k : k].copy()
