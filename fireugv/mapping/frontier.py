@@ -43,14 +43,15 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
     h, w = spec.height // k, spec.width // k
     coarse = GridSpec(spec.origin_x, spec.origin_y, spec.resolution * k, w, h)
     occ = np.ascontiguousarray(occupancy_u8)
-    blocked = _pool(occ >= OCCUPIED_U8, k, h, w, cv2.dilate)  # any cell of the block
+    _, occupied = cv2.threshold(occ, OCCUPIED_U8 - 1, 1, cv2.THRESH_BINARY)
+    blocked = _pool(occupied, k, h, w, cv2.dilate)  # any cell of the block
     unknown = _pool(cv2.inRange(occ, FREE_U8 + 1, OCCUPIED_U8 - 1), k, h, w, cv2.erode)  # every
     free = (1 - blocked) & (1 - unknown)
     (sr, sc), inside = coarse.world_to_cell(np.array([pose.x, pose.y]))
     if not inside:
         return None
     free[sr, sc] = 1  # the robot stands on its block, whatever the map says
-    looked = _pool(searched, k, h, w, cv2.dilate)
+    looked = _pool(np.ascontiguousarray(searched), k, h, w, cv2.dilate)
     fresh = cv2.morphologyEx(free & (1 - looked), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
     goal = free & (cv2.dilate(unknown, np.ones((3, 3), np.uint8)) | fresh)
     cv2.circle(goal, (int(sc), int(sr)), int(skip / coarse.resolution), 0, -1)
@@ -97,6 +98,8 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
 
 
 def _pool(mask: np.ndarray, k: int, h: int, w: int, op) -> np.ndarray:
-    """(h, w) uint8 0/1: ``op`` (``cv2.dilate``: any, ``cv2.erode``: all) over each k x k block."""
-    m = (np.asarray(mask) != 0).view(np.uint8)
-    return op(m, np.ones((k, k), np.uint8), anchor=(0, 0))[: h * k : k, : w * k : k].copy()
+    """(h, w) uint8 0/1: ``op`` (``cv2.dilate``: any, ``cv2.erode``: all) over each k x k block of
+    ``mask`` (bool, or uint8 with 0 for False)."""
+    m = mask.view(np.uint8) if mask.dtype == bool else mask
+    pooled = op(m, np.ones((k, k), np.uint8), anchor=(0, 0))[: h * k : k, : w * k : k]
+    return (pooled != 0).view(np.uint8)
