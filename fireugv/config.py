@@ -337,8 +337,9 @@ class ObservationConfig:
     border_search: bool = False
     """mark on the heat crop's border the bearing at which the shortest known-free path to the
     nearest floor still to search (a frontier, or floor the camera never looked at) leaves the
-    window (``fireugv.mapping.frontier``), with that floor's heat: beyond the window the agent
-    otherwise has no memory of where it has not searched"""
+    window (``fireugv.mapping.frontier``), with the heat unsearched floor has in the crop (needs
+    perception.l_prior above l_min): beyond the window the agent otherwise has no memory of where
+    it has not searched"""
 
 
 @dataclass(frozen=True)

@@ -102,7 +102,7 @@ class FireUGVEnv(gym.Env):
         self.occupancy = OccupancyGrid(c.mapping)
         self.heat = HeatGrid(c.perception, self.occupancy.spec)
         self.detector = make_detector(c.perception)
-        self.builder = ObservationBuilder(c.observation)
+        self.builder = ObservationBuilder(c.observation, self.heat.prior_u8)
         self._registration = None
         n = c.observation.size
         self.observation_space = spaces.Dict({

@@ -40,12 +40,19 @@ class Observation:
 class ObservationBuilder:
     """Builds ``Observation``s from the belief grids and the estimated pose."""
 
-    def __init__(self, cfg: ObservationConfig):
+    def __init__(self, cfg: ObservationConfig, unsearched_u8: int = 0):
+        """``unsearched_u8``: the heat grid's value for floor never looked at, the heat of the
+        ``border_search`` mark (which needs it above 0, i.e. a heat-grid prior above ``l_min``)."""
         if cfg.heat_crop not in HEAT_CROPS:
             raise ConfigError(
                 f"env.observation.heat_crop: {cfg.heat_crop!r} is not one of {', '.join(HEAT_CROPS)}"
             )
-        self.cfg = cfg
+        if cfg.border_search and not unsearched_u8:
+            raise ConfigError(
+                "env.observation.border_search: marks the way to unsearched floor with the heat "
+                "grid's value for it, which is 0: set perception.l_prior above perception.l_min"
+            )
+        self.cfg, self.unsearched_u8 = cfg, int(unsearched_u8)
         n = cfg.size
         # border pixels and their bearings from the centre [rad], for remembered heat
         ring = np.zeros((n, n), dtype=bool)
@@ -87,22 +94,22 @@ class ObservationBuilder:
         if self.cfg.border_search:
             if searched is None:
                 raise ValueError("border_search needs the heat grid's searched mask")
-            self._border_search(heat, occupancy_u8, heat_u8, searched, spec, pose)
+            self._border_search(heat, occupancy_u8, searched, spec, pose)
         return Observation(occ, heat, np.asarray(velocity, dtype=np.float32))
 
-    def _border_search(self, crop: np.ndarray, occupancy_u8: np.ndarray, heat_u8: np.ndarray,
-                       searched: np.ndarray, spec: GridSpec, pose: Pose2) -> None:  # fmt: skip
+    def _border_search(self, crop: np.ndarray, occupancy_u8: np.ndarray, searched: np.ndarray,
+                       spec: GridSpec, pose: Pose2) -> None:  # fmt: skip
         """Mark the border pixel where the way to the nearest floor still to search leaves the
-        window, with the heat the grid holds at that floor (unsearched floor is faint heat)."""
+        window, with the faint heat unsearched floor has in the crop. (Not the heat at the goal
+        itself: most goals are frontier cells the camera has looked at, at 0.)"""
         half = self.cfg.size * self.cfg.cell / 2
         found = search_exit(occupancy_u8, searched, spec, pose, half)
         if found is None:
             return
-        (ex, ey), goal = found
-        (gr, gc), _ = spec.world_to_cell(np.array(goal))
+        (ex, ey), _ = found
         fwd, left = Pose2(pose.x, pose.y, pose.yaw).inverse().transform(np.array([ex, ey]))
         r, c = self._ring_pixels(np.array([math.atan2(left, fwd)]))[0]
-        crop[r, c] = max(crop[r, c], heat_u8[gr, gc])
+        crop[r, c] = max(crop[r, c], self.unsearched_u8)
 
     def _ring_pixels(self, bearing: np.ndarray) -> np.ndarray:
         """(N, 2) (row, col) of the border pixels nearest each bearing [rad] from the centre."""

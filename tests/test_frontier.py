@@ -13,6 +13,7 @@ from conftest import ROOT
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.astar import AStarPolicy
 from fireugv.config import ObservationConfig
+from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
 from fireugv.grid import GridSpec
 from fireugv.mapping.frontier import search_exit
@@ -79,12 +80,13 @@ def test_blocked_way_is_not_a_way():
     assert search_exit(occ, searched, SPEC, Pose2(0.0, 0.0, 0.0), HALF) is None
 
 
-def test_border_search_marks_the_exit_bearing_with_the_goals_heat():
+def test_border_search_marks_the_exit_bearing_with_unsearched_floors_heat():
     occ, searched = l_corridor()
+    # all the floor searched and clear: the goal is a frontier cell at 0 heat, and the mark
+    # still shows, at the heat unsearched floor has (the grid's prior)
     heat = np.zeros(SPEC.shape, np.uint8)
-    heat[~searched] = 50  # unsearched floor (and unknown) holds the heat grid's faint prior
     cfg = dataclasses.replace(ObservationConfig(), border_search=True)
-    on, off = ObservationBuilder(cfg), ObservationBuilder(ObservationConfig())
+    on, off = ObservationBuilder(cfg, unsearched_u8=26), ObservationBuilder(ObservationConfig())
     pose = Pose2(0.0, 0.0, 0.0)
     marked = on.build(occ, heat, SPEC, pose, (0.0, 0.0), searched).heat
     plain = off.build(occ, heat, SPEC, pose, (0.0, 0.0), searched).heat
@@ -92,7 +94,7 @@ def test_border_search_marks_the_exit_bearing_with_the_goals_heat():
     assert len(diff) == 1, "one border pixel"
     (r, c), n = diff[0], cfg.size
     assert r == 0 and abs(c - n / 2) <= 2, "top edge, straight ahead (the way east)"
-    assert marked[r, c] == 50
+    assert marked[r, c] == 26
     # turned to face north, the way east is on the right edge
     marked = on.build(occ, heat, SPEC, Pose2(0.0, 0.0, math.pi / 2), (0.0, 0.0), searched).heat
     plain = off.build(occ, heat, SPEC, Pose2(0.0, 0.0, math.pi / 2), (0.0, 0.0), searched).heat
@@ -100,6 +102,9 @@ def test_border_search_marks_the_exit_bearing_with_the_goals_heat():
     assert c == n - 1 and abs(r - n / 2) <= 2
     with pytest.raises(ValueError, match="searched mask"):
         on.build(occ, heat, SPEC, pose, (0.0, 0.0))
+    # without a heat-grid prior, unsearched floor is 0 heat and the mark would not show
+    with pytest.raises(ConfigError, match="border_search.*perception.l_prior above"):
+        ObservationBuilder(cfg)
 
 
 def test_env_passes_the_heat_grids_searched_mask_to_the_border_mark():
@@ -111,6 +116,7 @@ def test_env_passes_the_heat_grids_searched_mask_to_the_border_mark():
     u, astar = env.unwrapped, AStarPolicy()
     obs, _ = env.reset(seed=0)
     off = ObservationBuilder(dataclasses.replace(cfg.observation, border_search=False))
+    assert u.builder.unsearched_u8 == u.heat.prior_u8 > 0
     marks = 0
     for _ in range(60):  # A* drives it out of its first room (the first mark is at step 38)
         obs, *_ = env.step(astar.act(obs, u.belief()))
@@ -121,5 +127,6 @@ def test_env_passes_the_heat_grids_searched_mask_to_the_border_mark():
         marks += len(diff)
         for r, c in diff:
             assert r in (0, cfg.observation.size - 1) or c in (0, cfg.observation.size - 1)
+            assert obs["heat"][r, c] == u.heat.prior_u8
     env.close()
     assert marks, "the way to floor not yet searched leaves the window"

@@ -62,7 +62,7 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
     wave[sr, sc] = 1
     seen, kernel, hit = wave.copy(), np.ones((3, 3), np.uint8), None
     for step in range(1, int(reach / coarse.resolution) + 1):
-        wave = cv2.dilate(wave, kernel) & free & ~seen
+        wave = cv2.dilate(wave, kernel) & free & (1 - seen)
         if not cv2.countNonZero(wave):
             return None
         dist[wave.astype(bool)] = step

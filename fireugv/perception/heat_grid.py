@@ -136,6 +136,11 @@ class HeatGrid:
         c = self.cfg
         return np.round((log_odds - c.l_min) * (255.0 / (c.l_max - c.l_min))).astype(np.uint8)
 
+    @property
+    def prior_u8(self) -> int:
+        """The ``as_uint8`` heat of a cell never looked at (0 without a prior above ``l_min``)."""
+        return int(self._to_u8(np.float32(self.cfg.l_prior)))
+
     def as_uint8(self) -> np.ndarray:
         """(H, W) uint8 heat: 0 at ``l_min`` (seen clear; unseen too without a prior) ... 255 at ``l_max``.
 
