@@ -67,8 +67,9 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
             return None
         dist[wave.astype(bool)] = step
         seen |= wave
-        if cv2.countNonZero(wave & goal):
-            hit = tuple(np.argwhere(wave & goal)[0])
+        met = wave & goal
+        if cv2.countNonZero(met):
+            hit = tuple(np.argwhere(met)[0])
             break
     if hit is None:
         return None

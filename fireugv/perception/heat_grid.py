@@ -32,7 +32,7 @@ class HeatGrid:
                 f"perception.l_prior: {cfg.l_prior} not in [l_min, 0) = [{cfg.l_min}, 0)"
             )
         self.log_odds = np.full(spec.shape, cfg.l_prior, dtype=np.float32)
-        self._u8 = np.full(spec.shape, self._to_u8(np.float32(cfg.l_prior)), dtype=np.uint8)
+        self._u8 = np.full(spec.shape, self.prior_u8, dtype=np.uint8)
         self.searched = np.zeros(spec.shape, dtype=bool)
         self.new_searched = self._n_searched = 0
         # per-frame scratch of each cell's largest vote, left all 0 after each update
@@ -44,7 +44,7 @@ class HeatGrid:
     def reset(self) -> None:
         """Forget everything: every cell back at the prior, nothing searched."""
         self.log_odds.fill(self.cfg.l_prior)
-        self._u8.fill(self._to_u8(np.float32(self.cfg.l_prior)))
+        self._u8.fill(self.prior_u8)
         self.searched.fill(False)
         self.new_searched = self._n_searched = 0
 
