@@ -14,6 +14,8 @@ by ``keep_runs.py`` (see ``experiments/README.md`` for the commands):
    the 125 s limit) and chi-square on both success rates.
 2. **Ablations.** Every run in ``--ablations`` (``<variant>_s<seed>/``: no_per, no_fusion,
    lidar_only) likewise, pooled per variant, with its change in TTE and success against ``dqn``.
+   Where a variant changes the inputs (the perception mode), A* runs on that variant's inputs too,
+   against A* on the main config's: the same ablation on the policy that finds fires.
 3. **Robustness.** The shipped policy (``models/fireugv_dqn.pt``, chosen on maps/val by
    ``experiments/ship_policy.py``) and A* under heavy smoke (3x emission), doors opening and closing
    at random, and three carts on every cart loop, on the same episodes.
@@ -38,7 +40,7 @@ from pathlib import Path
 
 from fireugv.ablate_report import json_safe
 from fireugv.agent.policy import load_checkpoint
-from fireugv.config import to_dict
+from fireugv.config import EnvConfig, to_dict
 from fireugv.env import with_options
 from fireugv.evaluate import compare, evaluate, summarize, summarize_per_map
 from fireugv.report import seed_curves
@@ -85,6 +87,9 @@ def runs_in(grid: Path, variant: str, unfinished: bool) -> dict[int, tuple[Path,
     return out
 
 
+_DEFAULT_ENV = json.loads(json.dumps(to_dict(EnvConfig())))  # as inputs.json reads back
+
+
 def run_of(policy: Path) -> Path:
     """The run folder of ``best.pt`` or ``checkpoints/last.pt``."""
     return policy.parent.parent if policy.parent.name == "checkpoints" else policy.parent
@@ -102,6 +107,19 @@ def _sha(path: str) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+def same_inputs(stored, now, default) -> bool:
+    """``stored == now``, except that an option newer than the stored evaluation (absent from it)
+    matches when ``now`` has it at its ``default``: a new option's default keeps the old behaviour
+    (``observation.border_search``, session 8, gave the stored episodes seed for seed)."""
+    if isinstance(stored, dict) and isinstance(now, dict):
+        d = default if isinstance(default, dict) else {}
+        return set(stored) <= set(now) and all(
+            same_inputs(stored[k], v, d.get(k)) if k in stored else k in d and v == d[k]
+            for k, v in now.items()
+        )
+    return stored == now
+
+
 def cached_evaluate(
     policies: list[str], maps: str, episodes: int, out: Path, cfg, workers: int
 ) -> tuple[dict, dict]:
@@ -114,7 +132,7 @@ def cached_evaluate(
         f_in.is_file()
         and f_res.is_file()
         and f_eps.is_file()
-        and json.loads(f_in.read_text()) == inputs
+        and same_inputs(json.loads(f_in.read_text()), inputs, {"config": _DEFAULT_ENV})
     )
     if same:
         results = json.loads(f_res.read_text())
@@ -207,11 +225,13 @@ def main() -> int:
     out, ev = Path(args.out), Path(args.out) / "main"
     conditions = {"map_default": {}, **{k: v[0] for k, v in ROBUSTNESS.items()}}
 
-    def astar(name: str, env) -> list[dict]:  # A* in each condition, once (its own cached folder)
-        cfg = with_options(env, **conditions[name])
-        return cached_evaluate(
-            ["astar"], args.maps, args.episodes, ev / f"astar_{name}", cfg, args.workers
-        )[1]["astar"]
+    def astar_in(name: str, cfg) -> list[dict]:  # A* in one env, once (its own cached folder)
+        return cached_evaluate(["astar"], args.maps, args.episodes, ev / name, cfg, args.workers)[
+            1
+        ]["astar"]
+
+    def astar(name: str, env) -> list[dict]:  # A* in each robustness condition
+        return astar_in(f"astar_{name}", with_options(env, **conditions[name]))
 
     if (
         args.astar_only
@@ -277,6 +297,13 @@ def main() -> int:
         c = r["change_vs_dqn"]
         abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r)[:-1] +
                          f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} |")  # fmt: skip
+        v_env = load_checkpoint(next(iter(runs.values()))[0])["run_config"].env
+        if to_dict(v_env) != to_dict(env):  # its inputs differ (perception): A* on them too
+            a = summarize_per_map(astar_in(f"astar_{variant}", v_env))
+            r["astar"] = a | {"change_vs_astar": change(a, report["astar"])}
+            c = r["astar"]["change_vs_astar"]
+            abl_lines.append(row(f"A* on {variant}'s inputs", a)[:-1] +
+                             f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} (vs A*) |")  # fmt: skip
     if abl_lines:
         lines += ["", f"## Ablations ({args.maps})", "",
                   HEAD.split("\n")[0] + " vs main: TTE / nav pts / ext pts |",

@@ -47,7 +47,11 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
         )
         == 0
     )
-    assert cli(["ablate", "--configs", no_per, "--seeds", "0", "--out", str(tmp_path / "abl")]) == 0
+    lidar_only = yaml.safe_load(open(preset(presets, "lidar_only", maps)))
+    lidar_only["env"]["perception"] = {"mode": "none"}  # an ablation of the inputs
+    (presets / "lidar_only.yaml").write_text(yaml.safe_dump(lidar_only))
+    assert cli(["ablate", "--configs", no_per, str(presets / "lidar_only.yaml"), "--seeds", "0",
+                "--out", str(tmp_path / "abl")]) == 0  # fmt: skip
     models = tmp_path / "models"
     # the shipped policy is never chosen on a test set
     assert (
@@ -127,8 +131,14 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     )
     assert set(res["robustness"]) == {"heavy_smoke", "random_doors", "more_carts"}
     assert "tte_with_failures_pct" in res["no_per"]["change_vs_dqn"]
+    # A* runs on an ablation's inputs where they differ (lidar_only), not where they do not (no_per)
+    assert "astar" not in res["no_per"] and res["lidar_only"]["astar"]["episodes"] == 2
+    assert "nav_success_pts" in res["lidar_only"]["astar"]["change_vs_astar"]
+    cfg = json.loads((out / "main" / "astar_lidar_only" / "inputs.json").read_text())["config"]
+    assert cfg["perception"]["mode"] == "none"
     tables = (out / "main" / "tables.md").read_text()
     assert "DQN+PER, 2 seeds pooled" in tables and "A* baseline" in tables and "no_per" in tables
+    assert "A* on lidar_only's inputs" in tables
     assert (out / "main" / "learning_curves.png").stat().st_size > 1000
     report = (out / "README.md").read_text()
     assert "old" not in report and "A* baseline" in report and report.endswith("prose\n")
@@ -288,3 +298,16 @@ def test_policy_trace_finds_when_a_fire_was_first_held_and_how_close_the_robot_g
     assert len(row["after"]) <= row["info"]["step"] - step + 1
     assert sum(row["actions"].values()) == row["info"]["step"]
     assert "heat grid held fire-level heat from step" in mod["line"](row)
+
+
+def test_a_stored_evaluation_matches_only_inputs_that_behave_the_same():
+    same = runpy.run_path(str(ROOT / "experiments" / "main_result.py"))["same_inputs"]
+    default = {"config": {"obs": {"cue": False, "crop": "linear"}}}
+    stored = {"policies": ["a"], "config": {"obs": {"crop": "linear"}}}  # before "cue" existed
+    now = {"policies": ["a"], "config": {"obs": {"cue": False, "crop": "linear"}}}
+    assert same(stored, now, default)  # the new option at its default: the old behaviour
+    assert not same(stored, {**now, "config": {"obs": {"cue": True, "crop": "linear"}}}, default)
+    assert not same(stored, {**now, "config": {"obs": {"cue": False, "crop": "max"}}}, default)
+    assert not same(stored, {**now, "policies": ["b"]}, default)
+    assert not same({**stored, "config": {"obs": {"crop": "linear", "gone": 1}}}, now, default)
+    assert not same(stored, {**now, "config": {"obs": {"crop": "linear", "new": 0}}}, default)
