@@ -295,14 +295,14 @@ def main() -> int:
         report[variant] = r
         curves[variant] = [run_of(b) for b, _ in runs.values()]
         c = r["change_vs_dqn"]
-        abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r)[:-1] +
+        abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r) +
                          f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} |")  # fmt: skip
         v_env = load_checkpoint(next(iter(runs.values()))[0])["run_config"].env
         if to_dict(v_env) != to_dict(env):  # its inputs differ (perception): A* on them too
             a = summarize_per_map(astar_in(f"astar_{variant}", v_env))
             r["astar"] = a | {"change_vs_astar": change(a, report["astar"])}
             c = r["astar"]["change_vs_astar"]
-            abl_lines.append(row(f"A* on {variant}'s inputs", a)[:-1] +
+            abl_lines.append(row(f"A* on {variant}'s inputs", a) +
                              f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} (vs A*) |")  # fmt: skip
     if abl_lines:
         lines += ["", f"## Ablations ({args.maps})", "",

@@ -139,6 +139,9 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     tables = (out / "main" / "tables.md").read_text()
     assert "DQN+PER, 2 seeds pooled" in tables and "A* baseline" in tables and "no_per" in tables
     assert "A* on lidar_only's inputs" in tables
+    abl = tables.split("## Ablations")[1].split("##")[0]
+    rows = [r for r in abl.splitlines() if r.startswith("|")]
+    assert len(rows) >= 5 and len({r.count("|") for r in rows}) == 1  # every row has every column
     assert (out / "main" / "learning_curves.png").stat().st_size > 1000
     report = (out / "README.md").read_text()
     assert "old" not in report and "A* baseline" in report and report.endswith("prose\n")
