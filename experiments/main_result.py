@@ -9,7 +9,8 @@ by ``keep_runs.py`` (see ``experiments/README.md`` for the commands):
 1. **Main result.** Every run of ``configs/main.yaml`` in ``--grid`` (``main_s<seed>/``) is evaluated
    with its ``best.pt`` (kept by the periodic evaluation on maps/val, never maps/test) on maps/test,
    episodes with seeds ``0 .. N-1`` (10 per map for N = 50), and the A* baseline on the same
-   episodes in the same env (``--astar-only`` evaluates the baseline alone, before any run ends). ``dqn`` pools the episodes of every seed; each seed is reported too.
+   episodes in the same env (``--astar-only`` evaluates the baseline alone, before any run ends, in every condition and on
+   the inputs of the ablation presets beside ``--config``). ``dqn`` pools the episodes of every seed; each seed is reported too.
    The paper's tests compare the pooled DQN episodes with A*'s: Welch's t-test on TTE (failures at
    the 125 s limit) and chi-square on both success rates.
 2. **Ablations.** Every run in ``--ablations`` (``<variant>_s<seed>/``: no_per, no_fusion,
@@ -220,7 +221,11 @@ def main() -> int:
         action="store_true",
         help="only the A* baseline in every condition, in --config's env (no runs needed)",
     )
-    ap.add_argument("--config", default="configs/main.yaml", help="the env of --astar-only")
+    ap.add_argument(
+        "--config",
+        default="configs/main.yaml",
+        help="the env of --astar-only (and the ablation presets beside it: no_fusion.yaml ...)",
+    )
     args = ap.parse_args()
     out, ev = Path(args.out), Path(args.out) / "main"
     conditions = {"map_default": {}, **{k: v[0] for k, v in ROBUSTNESS.items()}}
@@ -239,8 +244,18 @@ def main() -> int:
         from fireugv.train import load_run_config
 
         env = load_run_config(args.config).env
-        for name in conditions:
-            r = summarize(astar(name, env))
+        runs = {
+            name: (f"astar_{name}", with_options(env, **conditions[name])) for name in conditions
+        }
+        for (
+            variant
+        ) in ABLATIONS:  # and on the inputs of each ablation preset beside it that has others
+            preset = Path(args.config).parent / f"{variant}.yaml"
+            v_env = load_run_config(preset).env if preset.is_file() else env
+            if to_dict(v_env) != to_dict(env):
+                runs[variant] = (f"astar_{variant}", v_env)
+        for name, (folder, cfg) in runs.items():
+            r = summarize(astar_in(folder, cfg))
             print(
                 f"A* {name}: navigation {r['nav_success']:.2f}, extinguishing {r['ext_success']:.2f}"
             )

@@ -111,9 +111,10 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
         )
         == 0
     )
-    early = (out / "main" / "astar_map_default" / "results.json").stat().st_mtime_ns
+    early = {d: (out / "main" / d / "results.json").stat().st_mtime_ns
+             for d in ("astar_map_default", "astar_lidar_only")}  # fmt: skip
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
-    assert (out / "main" / "astar_map_default" / "results.json").stat().st_mtime_ns == early
+    assert {d: (out / "main" / d / "results.json").stat().st_mtime_ns for d in early} == early
     res = json.loads((out / "main.json").read_text())
     assert {"dqn", "astar", "no_per", "tests", "robustness", "meta"} <= set(res)
     assert res["dqn"]["episodes"] == 4 and res["dqn"]["seeds"] == [0, 1]  # both seeds pooled
