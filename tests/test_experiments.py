@@ -146,6 +146,15 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     assert (out / "main" / "learning_curves.png").stat().st_size > 1000
     report = (out / "README.md").read_text()
     assert "old" not in report and "A* baseline" in report and report.endswith("prose\n")
+    # today's code gives a stored evaluation's episodes; a changed outcome is named
+    stored = out / "main" / "astar_map_default"
+    assert script("same_episodes.py", str(stored), "--episodes", "2", monkeypatch=monkeypatch) == 0
+    eps = json.loads((stored / "episodes.json").read_text())
+    eps[0]["steps"] += 1
+    (stored / "episodes.json").write_text(json.dumps(eps))
+    assert script("same_episodes.py", str(stored), "--episodes", "2", monkeypatch=monkeypatch) == 1
+    eps[0]["steps"] -= 1
+    (stored / "episodes.json").write_text(json.dumps(eps))
     # a rerun reuses every evaluation whose inputs are unchanged
     stamp = {p: p.stat().st_mtime_ns for p in (out / "main").glob("*/results.json")}
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
