@@ -604,7 +604,7 @@ def _table_learner(res: dict, cpu: dict) -> list[str]:
     amx = {k: v for k, v in res["learner"]["onednn_bf16"].items() if "amx" in k}
     lines += ["", f"CPU: {cpu['model']}, {cpu['cores']} cores, flags {', '.join(cpu['flags']) or 'none'}; "
               f"torch {cpu['torch']} ({cpu['capability']}, oneDNN {'on' if cpu['mkldnn'] else 'off'}). "
-              f"oneDNN kernels of one bf16 update: {_kernels(res['learner']['onednn_bf16'])} "
+              f"oneDNN kernels of one bf16 update: {_kernels(res['learner']['onednn_bf16']) or 'none (no oneDNN bf16 kernel on this CPU)'} "
               f"({'AMX used' if amx else 'no AMX kernel'}); of one fp32 update: "
               f"{_kernels(res['learner']['onednn_fp32']) or 'none (fp32 convolutions and matmuls are not oneDNN primitives here)'}"]  # fmt: skip
     return lines

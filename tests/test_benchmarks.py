@@ -96,7 +96,11 @@ def test_bench_agent_runs_quick(tmp_path):
     for name in ("fp32 (default)", "bf16", "channels_last", "threads 2", "unfused Adam*"):
         assert rows[name]["updates_per_s"] > 0
         assert abs(rows[name]["loss_first"] - rows["fp32 (default)"]["loss_first"]) < 0.05
-    assert res["learner"]["onednn_bf16"], "ONEDNN_VERBOSE listed the kernels of a bf16 update"
+    # ONEDNN_VERBOSE lists the kernels of an update; a bf16 one runs oneDNN only on a CPU with bf16
+    # instructions (AVX-512 BF16, AMX: the project's usual machine; an AVX2 EPYC lists none)
+    assert res["learner"]["onednn_fp32"] or res["learner"]["onednn_bf16"]
+    if {"avx512_bf16", "amx_bf16"} & set(res["cpu"]["flags"]):
+        assert res["learner"]["onednn_bf16"], "ONEDNN_VERBOSE listed the kernels of a bf16 update"
     (run,) = res["train"]
     assert run["steps"] >= quick["train_steps"] and run["updates"] > 0
     assert run["learning_steps_per_s"] > 0 and run["protocol_minutes"] > 0
