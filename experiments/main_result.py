@@ -186,9 +186,10 @@ def paper_row(label: str, p: dict) -> str:
     return f"| {label} | — | {f('nav_success')} | {f('ext_success')} | — | {p.get('tte', '—')} | {col} |"
 
 
-def tests_line(t: dict) -> str:
+def tests_line(t: dict, first: str = "DQN") -> str:
+    """The paper's tests of ``compare(first's episodes, the other's)``, in one line."""
     tt, nav, ext = t["tte_t_test"], t["nav_success_chi2"], t["ext_success_chi2"]
-    return (f"TTE Welch t = {tt['t']:.2f} (> 0: DQN slower), p = {tt['p']:.3g}; navigation chi-square = {nav['chi2']:.2f}, "
+    return (f"TTE Welch t = {tt['t']:.2f} (> 0: {first} slower), p = {tt['p']:.3g}; navigation chi-square = {nav['chi2']:.2f}, "
             f"p = {nav['p']:.3g}; extinguishing chi-square = {ext['chi2']:.2f}, p = {ext['p']:.3g}")  # fmt: skip
 
 
@@ -294,7 +295,7 @@ def main() -> int:
         lines.append(f"- seed {seed} vs A*: {tests_line(r['tests_vs_astar'])}")
     # ---- ablations
     curves = {"main (DQN+PER)": [run_of(b) for b, _ in seeds.values()]}
-    abl_lines = []
+    abl_lines, abl_tests = [], []
     for variant, what in ABLATIONS.items():
         runs = runs_in(Path(args.ablations), variant, args.unfinished)
         if not runs:
@@ -310,13 +311,19 @@ def main() -> int:
         report[variant] = r
         curves[variant] = [run_of(b) for b, _ in runs.values()]
         c = r["change_vs_dqn"]
+        abl_tests.append(f"- {variant} vs main DQN: {tests_line(r['tests_vs_dqn'], variant)}")
         abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r) +
                          f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} |")  # fmt: skip
         v_env = load_checkpoint(next(iter(runs.values()))[0])["run_config"].env
         if to_dict(v_env) != to_dict(env):  # its inputs differ (perception): A* on them too
-            a = summarize_per_map(astar_in(f"astar_{variant}", v_env))
-            r["astar"] = a | {"change_vs_astar": change(a, report["astar"])}
+            a_eps = astar_in(f"astar_{variant}", v_env)
+            a = summarize_per_map(a_eps)
+            r["astar"] = a | {"change_vs_astar": change(a, report["astar"]),
+                              "tests_vs_astar": compare(a_eps, astar_eps)}  # fmt: skip
             c = r["astar"]["change_vs_astar"]
+            abl_tests.append(
+                f"- A* on {variant}'s inputs vs A*: {tests_line(r['astar']['tests_vs_astar'], 'A* on them')}"
+            )
             abl_lines.append(row(f"A* on {variant}'s inputs", a) +
                              f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} (vs A*) |")  # fmt: skip
     if abl_lines:
@@ -324,7 +331,7 @@ def main() -> int:
                   HEAD.split("\n")[0] + " vs main: TTE / nav pts / ext pts |",
                   HEAD.split("\n")[1] + "---:|", row("main: DQN+PER", report["dqn"]) + " — |", *abl_lines,
                   paper_row("paper: without PER", PAPER["no_per"]) + " — |",
-                  paper_row("paper: without fusion", PAPER["no_fusion"]) + " — |"]  # fmt: skip
+                  paper_row("paper: without fusion", PAPER["no_fusion"]) + " — |", "", *abl_tests]  # fmt: skip
     # ---- robustness
     shipped = Path(args.shipped)
     if shipped.is_file() and not args.skip_robustness:

@@ -135,11 +135,16 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     # A* runs on an ablation's inputs where they differ (lidar_only), not where they do not (no_per)
     assert "astar" not in res["no_per"] and res["lidar_only"]["astar"]["episodes"] == 2
     assert "nav_success_pts" in res["lidar_only"]["astar"]["change_vs_astar"]
+    assert "nav_success_chi2" in res["lidar_only"]["astar"]["tests_vs_astar"]
     cfg = json.loads((out / "main" / "astar_lidar_only" / "inputs.json").read_text())["config"]
     assert cfg["perception"]["mode"] == "none"
     tables = (out / "main" / "tables.md").read_text()
     assert "DQN+PER, 2 seeds pooled" in tables and "A* baseline" in tables and "no_per" in tables
     assert "A* on lidar_only's inputs" in tables
+    assert (
+        "- A* on lidar_only's inputs vs A*: TTE Welch" in tables
+        and "- no_per vs main DQN:" in tables
+    )
     abl = tables.split("## Ablations")[1].split("##")[0]
     rows = [r for r in abl.splitlines() if r.startswith("|")]
     assert len(rows) >= 5 and len({r.count("|") for r in rows}) == 1  # every row has every column
