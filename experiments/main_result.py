@@ -9,8 +9,9 @@ by ``keep_runs.py`` (see ``experiments/README.md`` for the commands):
 1. **Main result.** Every run of ``configs/main.yaml`` in ``--grid`` (``main_s<seed>/``) is evaluated
    with its ``best.pt`` (kept by the periodic evaluation on maps/val, never maps/test) on maps/test,
    episodes with seeds ``0 .. N-1`` (10 per map for N = 50), and the A* baseline on the same
-   episodes in the same env (``--astar-only`` evaluates the baseline alone, before any run ends, in every condition and on
-   the inputs of the ablation presets beside ``--config``). ``dqn`` pools the episodes of every seed; each seed is reported too.
+   episodes in the same env (``--astar-only`` evaluates the baseline alone, before any run ends,
+   in every condition and on the inputs of the ablation presets beside ``--config``). ``dqn`` pools
+   the episodes of every seed; each seed is reported too.
    The paper's tests compare the pooled DQN episodes with A*'s: Welch's t-test on TTE (failures at
    the 125 s limit) and chi-square on both success rates.
 2. **Ablations.** Every run in ``--ablations`` (``<variant>_s<seed>/``: no_per, no_fusion,
@@ -232,9 +233,8 @@ def main() -> int:
     conditions = {"map_default": {}, **{k: v[0] for k, v in ROBUSTNESS.items()}}
 
     def astar_in(name: str, cfg) -> list[dict]:  # A* in one env, once (its own cached folder)
-        return cached_evaluate(["astar"], args.maps, args.episodes, ev / name, cfg, args.workers)[
-            1
-        ]["astar"]
+        _, by = cached_evaluate(["astar"], args.maps, args.episodes, ev / name, cfg, args.workers)
+        return by["astar"]
 
     def astar(name: str, env) -> list[dict]:  # A* in each robustness condition
         return astar_in(f"astar_{name}", with_options(env, **conditions[name]))
@@ -248,9 +248,8 @@ def main() -> int:
         runs = {
             name: (f"astar_{name}", with_options(env, **conditions[name])) for name in conditions
         }
-        for (
-            variant
-        ) in ABLATIONS:  # and on the inputs of each ablation preset beside it that has others
+        # and on the inputs of each ablation preset beside --config whose inputs differ
+        for variant in ABLATIONS:
             preset = Path(args.config).parent / f"{variant}.yaml"
             v_env = load_run_config(preset).env if preset.is_file() else env
             if to_dict(v_env) != to_dict(env):
