@@ -159,6 +159,11 @@ def change(a: dict, base: dict) -> dict:
 
 
 # ---------------------------------------------------------------------- tables
+def change_cell(c: dict) -> str:
+    """``change()``'s figures as the ablation table's last cell."""
+    return f"{c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f}"
+
+
 def _pct(r, k):
     lo, hi = r[f"{k}_ci"]
     return f"{100 * r[k]:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}]"
@@ -299,9 +304,10 @@ def main() -> int:
         runs = runs_in(Path(args.ablations), variant, args.unfinished)
         if not runs:
             continue
-        eps, steps = [], []
+        eps, steps, v_envs = [], [], []
         for seed, (best, trained) in runs.items():
-            _, by = cached_evaluate([str(best)], args.maps, args.episodes, ev / f"{variant}_s{seed}", load_checkpoint(best)["run_config"].env, args.workers)  # fmt: skip
+            v_envs.append(load_checkpoint(best)["run_config"].env)
+            _, by = cached_evaluate([str(best)], args.maps, args.episodes, ev / f"{variant}_s{seed}", v_envs[-1], args.workers)  # fmt: skip
             eps += by[str(best)]
             steps.append(trained)
         r = summarize_per_map(eps) | {"seeds": sorted(runs), "steps": steps, "what": what}
@@ -312,10 +318,9 @@ def main() -> int:
         c = r["change_vs_dqn"]
         abl_tests.append(f"- {variant} vs main DQN: {tests_line(r['tests_vs_dqn'], variant)}")
         abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r) +
-                         f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} |")  # fmt: skip
-        v_env = load_checkpoint(next(iter(runs.values()))[0])["run_config"].env
-        if to_dict(v_env) != to_dict(env):  # its inputs differ (perception): A* on them too
-            a_eps = astar_in(f"astar_{variant}", v_env)
+                         f" {change_cell(c)} |")  # fmt: skip
+        if to_dict(v_envs[0]) != to_dict(env):  # its inputs differ (perception): A* on them too
+            a_eps = astar_in(f"astar_{variant}", v_envs[0])
             a = summarize_per_map(a_eps)
             r["astar"] = a | {"change_vs_astar": change(a, report["astar"]),
                               "tests_vs_astar": compare(a_eps, astar_eps)}  # fmt: skip
@@ -323,8 +328,7 @@ def main() -> int:
             abl_tests.append(
                 f"- A* on {variant}'s inputs vs A*: {tests_line(r['astar']['tests_vs_astar'], 'A* on them')}"
             )
-            abl_lines.append(row(f"A* on {variant}'s inputs", a) +
-                             f" {c['tte_with_failures_pct']:+.0f} % / {c['nav_success_pts']:+.0f} / {c['ext_success_pts']:+.0f} (vs A*) |")  # fmt: skip
+            abl_lines.append(row(f"A* on {variant}'s inputs", a) + f" {change_cell(c)} (vs A*) |")
     if abl_lines:
         lines += ["", f"## Ablations ({args.maps})", "",
                   HEAD.split("\n")[0] + " vs main: TTE / nav pts / ext pts |",
