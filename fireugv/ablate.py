@@ -35,7 +35,7 @@ log = logging.getLogger(__name__)
 
 # what a killed run can leave in its folder; anything else there is not ours to clear
 RUN_FILES = {"config.yaml", "meta.json", "train.csv", "eval.csv", "best.pt", "learning_curve.png",
-             "checkpoints", "eval", "tb", "ablate.json"}  # fmt: skip
+             "checkpoints", "eval", "tb", "ablate.json", "ablate.json.tmp"}  # fmt: skip
 
 
 # ---------------------------------------------------------------------- the grid
@@ -147,13 +147,10 @@ def train_run(job: TrainJob) -> dict:
     """Train (or resume) one run to its budget; its final step and its wall time over sessions [s]."""
     from .train import Trainer
 
-    t0 = time.perf_counter()
-    try:
+    with WallClock(job.run.out) as clock:
         res = Trainer(job.run.cfg, job.run.out, resume=job.resume, progress=False,
                       command=job.command).run()  # fmt: skip
-    finally:
-        wall_s = add_wall_time(job.run.out, time.perf_counter() - t0)
-    return {"step": int(res["step"]), "wall_s": wall_s}
+    return {"step": int(res["step"]), "wall_s": clock.total}
 
 
 def wall_time(run_dir: Path) -> float | None:
@@ -164,13 +161,41 @@ def wall_time(run_dir: Path) -> float | None:
     return float(json.loads(f.read_text())["wall_s"]) if f.is_file() else None
 
 
-def add_wall_time(run_dir: Path, seconds: float) -> float:
-    import json
+class WallClock:
+    """Adds a training session's time to the run's ``ablate.json``, every ``every_s`` while it runs
+    and once at the end, so a run killed mid-session (the session ended) loses at most ``every_s``
+    of its count rather than the whole session's."""
 
-    total = (wall_time(run_dir) or 0.0) + seconds
-    run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / "ablate.json").write_text(json.dumps({"wall_s": total}))
-    return total
+    def __init__(self, run_dir: Path, every_s: float = 60.0):
+        self.run_dir, self.every_s = run_dir, every_s
+        self.base = wall_time(run_dir) or 0.0
+        self.total = self.base
+        self._stop = threading.Event()
+
+    def __enter__(self) -> WallClock:
+        self._t0 = time.perf_counter()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+        self._write()
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.every_s):
+            self._write()
+
+    def _write(self) -> None:
+        import json
+        import os
+
+        self.total = self.base + time.perf_counter() - self._t0
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        tmp = self.run_dir / "ablate.json.tmp"
+        tmp.write_text(json.dumps({"wall_s": self.total}))
+        os.replace(tmp, self.run_dir / "ablate.json")  # a kill mid-write leaves the last count
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -120,6 +121,25 @@ def test_a_rerun_skips_finished_runs_and_resumes_unfinished_ones(grid, tiny_maps
     assert [int(r["step"]) for r in rows(out / "uniform_s0" / "train.csv")] == [20, 40, 60, 80]
     rep = json.loads((out / "report.json").read_text())
     assert [(r["step"], r["action"]) for r in rep["runs"]] == [(60, "skip"), (80, "resume")]
+
+
+def test_wall_clock_counts_while_a_run_trains_so_a_killed_session_keeps_its_time(tmp_path):
+    """The count reached ablate.json during the session, not only at its end (a session killed
+    mid-run never reaches the end), and a resumed session adds to the earlier sessions' count."""
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "ablate.json").write_text(json.dumps({"wall_s": 1000.0}))
+    with ablate.WallClock(run, every_s=0.01) as clock:
+        deadline = time.monotonic() + 30
+        while ablate.wall_time(run) == 1000.0 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        mid = ablate.wall_time(run)  # what a SIGKILL here would leave
+        assert mid > 1000.0
+    assert clock.total == ablate.wall_time(run) >= mid
+    assert sorted(p.name for p in run.iterdir()) == ["ablate.json"]  # no temporary file left
+    with ablate.WallClock(tmp_path / "fresh", every_s=60) as fresh:
+        pass
+    assert fresh.base == 0.0 and fresh.total > 0 and ablate.wall_time(tmp_path / "fresh") == fresh.total
 
 
 def test_a_run_that_ended_a_vector_step_past_its_budget_is_finished(tiny_maps, tmp_path, capsys):
