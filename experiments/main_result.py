@@ -304,10 +304,10 @@ def main() -> int:
         runs = runs_in(Path(args.ablations), variant, args.unfinished)
         if not runs:
             continue
-        eps, steps, v_envs = [], [], []
+        eps, steps = [], []
         for seed, (best, trained) in runs.items():
-            v_envs.append(load_checkpoint(best)["run_config"].env)
-            _, by = cached_evaluate([str(best)], args.maps, args.episodes, ev / f"{variant}_s{seed}", v_envs[-1], args.workers)  # fmt: skip
+            v_env = load_checkpoint(best)["run_config"].env  # a variant's seeds share their env
+            _, by = cached_evaluate([str(best)], args.maps, args.episodes, ev / f"{variant}_s{seed}", v_env, args.workers)  # fmt: skip
             eps += by[str(best)]
             steps.append(trained)
         r = summarize_per_map(eps) | {"seeds": sorted(runs), "steps": steps, "what": what}
@@ -319,8 +319,8 @@ def main() -> int:
         abl_tests.append(f"- {variant} vs main DQN: {tests_line(r['tests_vs_dqn'], variant)}")
         abl_lines.append(row(f"{variant}: {what}, {len(runs)} seed(s), {min(steps):,} steps", r) +
                          f" {change_cell(c)} |")  # fmt: skip
-        if to_dict(v_envs[0]) != to_dict(env):  # its inputs differ (perception): A* on them too
-            a_eps = astar_in(f"astar_{variant}", v_envs[0])
+        if to_dict(v_env) != to_dict(env):  # its inputs differ (perception): A* on them too
+            a_eps = astar_in(f"astar_{variant}", v_env)
             a = summarize_per_map(a_eps)
             r["astar"] = a | {"change_vs_astar": change(a, report["astar"]),
                               "tests_vs_astar": compare(a_eps, astar_eps)}  # fmt: skip
