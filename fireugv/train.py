@@ -15,7 +15,8 @@ The run folder holds ``config.yaml`` (the resolved config), ``meta.json`` (packa
 commit, command), ``train.csv``, ``eval.csv``, ``checkpoints/last.pt`` (+ ``replay_<step>.npz``),
 ``best.pt`` (best periodic evaluation by extinguishing, then navigation success, then return; a policy file for ``fireugv evaluate --policy``) and
 ``learning_curve.png``. ``resume=True`` continues a killed run from ``last.pt``: the same step, the
-same epsilon/beta schedules, the same replay contents and RNG states.
+same epsilon/beta schedules, the same replay contents and RNG states; the rows its logs got after
+``last.pt`` are dropped, since the resumed run logs those steps again.
 """
 
 from __future__ import annotations
@@ -265,6 +266,8 @@ class Trainer:
         self._build()
         if self.resume_from:
             self._load_checkpoint(self.resume_from)
+            for log in ("train.csv", "eval.csv"):  # the killed stretch is logged again
+                _drop_rows_after(self.out / log, self.step)
         self._write_run_files()
         c, t = self.cfg, self.cfg.train
         envs = make_envs(c, t.n_envs)
@@ -414,6 +417,51 @@ def _step_async(envs, actions):
 
 def _step_wait(envs, pending):
     return envs.step(pending) if pending is not None else envs.step_wait()
+
+
+def _drop_rows_after(path: Path, step: int) -> None:
+    """Rewrite the CSV log ``path`` without its rows past ``step``.
+
+    A run killed between checkpoints logged rows after its last one; resumed from it, the run logs
+    those steps again, so without this they would appear twice, the later copies from another
+    history."""
+    _rewrite_rows(path, lambda rows, col: [r for r in rows if int(float(r[col])) <= step])
+
+
+def mend_log(path: str | Path) -> int:
+    """Drop the rows of lost stretches from a CSV log written before resumes cut them; returns how
+    many. A row whose step is not past the row before it starts the history that went on, so the
+    rows before it from that step on are the stretch lost with the killed process."""
+
+    def mended(rows, col):
+        out = []
+        for r in rows:
+            while out and int(float(out[-1][col])) >= int(float(r[col])):
+                out.pop()
+            out.append(r)
+        return out
+
+    return _rewrite_rows(Path(path), mended)
+
+
+def _rewrite_rows(path: Path, change) -> int:
+    """Rewrite the CSV ``path`` (atomically) with ``change(rows, step column)``'s rows, when they
+    differ; returns how many rows went. Rows cut short by a kill are dropped."""
+    if not path.exists():
+        return 0
+    with path.open(newline="") as fh:
+        lines = list(csv.reader(fh))
+    if len(lines) < 2:
+        return 0
+    head, rows = lines[0], [r for r in lines[1:] if len(r) == len(lines[0])]
+    kept = change(rows, head.index("step"))
+    if len(kept) == len(lines) - 1:
+        return 0
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", newline="") as fh:
+        csv.writer(fh).writerows([head, *kept])
+    os.replace(tmp, path)
+    return len(lines) - 1 - len(kept)
 
 
 class _CsvLog:

@@ -94,7 +94,7 @@ def test_resume_continues_step_schedules_and_updates(tiny, tmp_path):
 def test_resume_from_a_killed_run_keeps_its_checkpoint(tiny, tmp_path, monkeypatch):
     """Killed between checkpoints: the last checkpoint survives and the run resumes from it."""
     out = tmp_path / "run"
-    cfg = tiny_config(tiny, steps=240)
+    cfg = tiny_config(tiny, steps=240, eval_every=120, eval_episodes=1)
     import fireugv.train as train_mod
 
     real = train_mod.Trainer.save_checkpoint
@@ -111,7 +111,13 @@ def test_resume_from_a_killed_run_keeps_its_checkpoint(tiny, tmp_path, monkeypat
         Trainer(cfg, out, progress=False).run()
     monkeypatch.undo()
     assert load_checkpoint(out / "checkpoints" / "last.pt")["step"] == 80
+    # the killed run logged (and evaluated) past its last checkpoint before it died
+    assert [int(r["step"]) for r in rows(out / "train.csv")] == [40, 80, 120, 160]
+    assert [int(r["step"]) for r in rows(out / "eval.csv")] == [120]
     assert Trainer(cfg, out, resume=True, progress=False).run()["step"] == 240
+    # resumed from 80, it logs 120 and 160 again: each step once, from the history that went on
+    assert [int(r["step"]) for r in rows(out / "train.csv")] == [40, 80, 120, 160, 200, 240]
+    assert [int(r["step"]) for r in rows(out / "eval.csv")] == [120, 240]
 
 
 def test_an_existing_run_is_not_overwritten(tiny, tmp_path):
@@ -289,3 +295,20 @@ def test_a_run_with_demonstrations_stores_the_experts_driving(tiny, tmp_path):
     assert acts[: len(own)].tolist() == own
     assert np.mean(acts == 0) > 0.3 and np.mean(acts == 4) > 0.05  # it drives and sprays
     assert tr.replay.stored_demo().all(), "every stored transition is flagged a demonstration"
+
+
+def test_mend_log_keeps_the_history_that_went_on(tmp_path):
+    """A log written before resumes cut it: the killed stretch (101-103) precedes the rows the
+    resumed run logged again from its checkpoint at 100; those later rows are the ones kept."""
+    from fireugv.train import mend_log
+
+    log = tmp_path / "train.csv"
+    steps_and_values = [(99, "a"), (100, "a"), (101, "lost"), (102, "lost"), (103, "lost"),
+                        (101, "b"), (102, "b"), (103, "b"), (104, "b")]  # fmt: skip
+    log.write_text("step,v\n" + "".join(f"{s},{v}\n" for s, v in steps_and_values))
+    assert mend_log(log) == 3
+    assert [(int(r["step"]), r["v"]) for r in rows(log)] == [
+        (99, "a"), (100, "a"), (101, "b"), (102, "b"), (103, "b"), (104, "b")]  # fmt: skip
+    before = log.read_bytes()
+    assert mend_log(log) == 0 and log.read_bytes() == before  # in order: left as it is
+    assert mend_log(tmp_path / "none.csv") == 0
