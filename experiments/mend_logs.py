@@ -21,7 +21,9 @@ from fireugv.train import mend_log
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", nargs="+", type=Path, help="run folders, or kept runs (results/runs/...)")
+    ap.add_argument(
+        "runs", nargs="+", type=Path, help="run folders, or kept runs (results/runs/...)"
+    )
     args = ap.parse_args()
     for run in args.runs:
         if not (run / "train.csv").is_file():

@@ -38,6 +38,7 @@ from . import __version__
 from .config import EnvConfig, RunConfig, from_dict, to_dict
 from .errors import ConfigError, FireUGVError
 
+NO_SCORE = (-1.0, -1.0, -math.inf)  # (extinguishing, navigation, return) before any evaluation
 # fields that may differ between a checkpoint's config and the one a run resumes with
 RESUMABLE = {"train.steps", "train.log_every", "train.eval_every", "train.eval_episodes",
              "train.checkpoint_every", "learner.bf16", "learner.channels_last", "learner.compile",
@@ -196,7 +197,7 @@ class Trainer:
                                   n_step=c.dqn.n_step, gamma=c.dqn.gamma, seed=c.train.seed + 1)  # fmt: skip
         self.epsilon = ExponentialSchedule(c.dqn.eps_start, c.dqn.eps_end, c.dqn.eps_steps)
         self.rng = np.random.default_rng(c.train.seed + 2)
-        self.step, self.episodes, self.best, self.restarts = 0, 0, (-1.0, -1.0, -math.inf), 0
+        self.step, self.episodes, self.best, self.restarts = 0, 0, NO_SCORE, 0
         self.demo_episodes = 0  # of ``episodes``: driven by the A* baseline (train.demo_fraction)
         self.recent = deque(maxlen=20)  # last episodes: (return, all out, reached, length)
 
@@ -257,6 +258,16 @@ class Trainer:
             self.replay.load(f)
             self.replay.cut()  # the episodes it was collecting are gone: new ones start
 
+    def _kept_best(self) -> tuple:
+        """The score of ``best.pt``: one the killed process evaluated after its last checkpoint
+        still stands, so a later evaluation replaces that policy only by beating it."""
+        from .agent.policy import load_checkpoint
+
+        if not (self.out / "best.pt").is_file():
+            return NO_SCORE
+        row = load_checkpoint(self.out / "best.pt")["eval"]
+        return (row["ext_success"], row["nav_success"], row["return"])
+
     # ------------------------------------------------------------------ the loop
     def run(self) -> dict:
         from tqdm import tqdm
@@ -268,6 +279,7 @@ class Trainer:
             self._load_checkpoint(self.resume_from)
             for log in ("train.csv", "eval.csv"):  # the killed stretch is logged again
                 _drop_rows_after(self.out / log, self.step)
+            self.best = max(self.best, self._kept_best())
         self._write_run_files()
         c, t = self.cfg, self.cfg.train
         envs = make_envs(c, t.n_envs)

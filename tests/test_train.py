@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+import torch
 import yaml
 
 from fireugv.agent.policy import DQNPolicy, load_checkpoint
@@ -114,7 +115,12 @@ def test_resume_from_a_killed_run_keeps_its_checkpoint(tiny, tmp_path, monkeypat
     # the killed run logged (and evaluated) past its last checkpoint before it died
     assert [int(r["step"]) for r in rows(out / "train.csv")] == [40, 80, 120, 160]
     assert [int(r["step"]) for r in rows(out / "eval.csv")] == [120]
+    # say that evaluation, lost with its history, scored better than this run will again
+    best = torch.load(out / "best.pt", weights_only=True)
+    best["eval"] |= {"ext_success": 1.0, "nav_success": 1.0}
+    torch.save(best, out / "best.pt")
     assert Trainer(cfg, out, resume=True, progress=False).run()["step"] == 240
+    assert load_checkpoint(out / "best.pt")["eval"]["ext_success"] == 1.0  # it was not replaced
     # resumed from 80, it logs 120 and 160 again: each step once, from the history that went on
     assert [int(r["step"]) for r in rows(out / "train.csv")] == [40, 80, 120, 160, 200, 240]
     assert [int(r["step"]) for r in rows(out / "eval.csv")] == [120, 240]
