@@ -34,6 +34,38 @@ def test_astar_goes_round_a_wall_and_reports_unreachable():
     assert astar(blocked, unknown, (7, 7), goal)[-1] == (5, 5)
 
 
+def test_astar_settles_an_unreachable_goal_without_searching_and_keeps_the_searchs_paths(
+    monkeypatch,
+):
+    """The reachability check gives the search's own answer (its paths, its []) on random grids;
+    a goal closed off in a 640 x 640 grid of unknown is refused before the search, which would
+    expand every other cell of it."""
+    import fireugv.agent.astar as astar_mod
+
+    rng = np.random.default_rng(0)
+    for t in range(200):
+        n = int(rng.integers(5, 30))
+        blocked = rng.random((n, n)) < rng.uniform(0.2, 0.6)
+        unknown = rng.random((n, n)) < 0.3
+        goal = rng.random((n, n)) < 0.02
+        start = (int(rng.integers(n)), int(rng.integers(n)))  # sometimes on a blocked cell
+        target = None if t % 2 else (int(rng.integers(n)), int(rng.integers(n)))
+        assert astar(blocked, unknown, start, goal, target) == astar_mod._search(
+            blocked, unknown, start, goal, target, 2.0
+        )
+    blocked = np.zeros((640, 640), bool)
+    blocked[300:340, 300:340] = True
+    blocked[310:330, 310:330] = False  # a room with no way in
+    goal = np.zeros_like(blocked)
+    goal[320, 320] = True
+
+    def no_search(*args):
+        raise AssertionError("searched for an unreachable goal")
+
+    monkeypatch.setattr(astar_mod, "_search", no_search)
+    assert astar(blocked, np.ones_like(blocked), (10, 10), goal, (320, 320)) == []
+
+
 SPEC = GridSpec(-10.0, -10.0, 0.1, 200, 200)
 
 

@@ -391,10 +391,28 @@ def astar(blocked: np.ndarray, unknown: np.ndarray, start, goal_mask: np.ndarray
     With a ``target`` cell the octile distance to it is the heuristic (A*); without, the search is
     Dijkstra (nearest goal cell by path). Unknown cells cost ``unknown_cost`` per step. Returns the
     cells from start to goal, or [] when no goal is reachable.
+
+    Whether one is reachable is settled first, by the 8-connected component of ``start`` among the
+    unblocked cells (``cv2.connectedComponents``, milliseconds): the search alone learns it only by
+    expanding every cell it can reach. A fire behind cells the map has closed off, with gaps in
+    the map's outer walls, made that the whole 640 x 640 planning grid, tens of seconds in Python,
+    again at every step (an empty path replans): a training run's demonstration episode stalled
+    on it for minutes. The path is the search's own, unchanged.
     """
-    h, w = blocked.shape
     if not goal_mask.any():
         return []
+    free = (~blocked).view(np.uint8) if blocked.dtype == bool else (blocked == 0).astype(np.uint8)
+    free = free.copy()
+    free[start] = 1  # the search leaves its start whatever the grid says there
+    _, labels = cv2.connectedComponents(free, connectivity=8)
+    if not goal_mask[labels == labels[start]].any():
+        return []
+    return _search(blocked, unknown, start, goal_mask, target, unknown_cost)
+
+
+def _search(blocked, unknown, start, goal_mask, target, unknown_cost) -> list[tuple[int, int]]:
+    """``astar``'s search proper: A* (Dijkstra without a target) over the grid."""
+    h, w = blocked.shape
     tr, tc = target if target is not None else (0, 0)
 
     def heur(r, c):
