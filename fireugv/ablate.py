@@ -189,13 +189,13 @@ class WallClock:
 
     def _write(self) -> None:
         import json
-        import os
+
+        from .train import atomic_write_text
 
         self.total = self.base + time.perf_counter() - self._t0
         self.run_dir.mkdir(parents=True, exist_ok=True)
-        tmp = self.run_dir / "ablate.json.tmp"
-        tmp.write_text(json.dumps({"wall_s": self.total}))
-        os.replace(tmp, self.run_dir / "ablate.json")  # a kill mid-write leaves the last count
+        # a kill mid-write leaves the last count
+        atomic_write_text(self.run_dir / "ablate.json", json.dumps({"wall_s": self.total}))
 
 
 @dataclass(frozen=True)

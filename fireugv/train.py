@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import json
 import math
 import os
@@ -74,6 +75,13 @@ def atomic_save(obj, path: Path) -> None:
 
     tmp = path.with_name(path.name + ".tmp")
     torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """``path.write_text(text)``, atomically: a kill mid-write leaves the file as it was."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, newline="")
     os.replace(tmp, path)
 
 
@@ -227,7 +235,6 @@ class Trainer:
             replay_file = f"replay_{self.step:09d}.npz"
             self.replay.save(self.ckpt_dir / replay_file)
         d.update(learner=self.learner.state_dict(), episodes=self.episodes, demo_episodes=self.demo_episodes,
-                 best=list(self.best),
                  restarts=self.restarts, recent=[list(x) for x in self.recent],
                  rng=self.rng.bit_generator.state, replay_file=replay_file)  # fmt: skip
         last = self.ckpt_dir / "last.pt"
@@ -242,11 +249,7 @@ class Trainer:
 
         ck = load_checkpoint(path)
         self.learner.load_state_dict(ck["learner"])
-        self.step, self.episodes, self.best = (
-            int(ck["step"]),
-            int(ck["episodes"]),
-            tuple(ck["best"]),
-        )
+        self.step, self.episodes = int(ck["step"]), int(ck["episodes"])
         self.restarts = int(ck["restarts"]) + 1
         self.demo_episodes = int(ck.get("demo_episodes", 0))
         self.recent.extend(tuple(x) for x in ck["recent"])
@@ -259,14 +262,13 @@ class Trainer:
             self.replay.cut()  # the episodes it was collecting are gone: new ones start
 
     def _kept_best(self) -> tuple:
-        """The score of ``best.pt``: one the killed process evaluated after its last checkpoint
-        still stands, so a later evaluation replaces that policy only by beating it."""
+        """The score to beat on resume: ``best.pt``'s own. It is the one record of the best
+        evaluation (a checkpoint's copy would miss one that the killed process made after it)."""
         from .agent.policy import load_checkpoint
 
         if not (self.out / "best.pt").is_file():
             return NO_SCORE
-        row = load_checkpoint(self.out / "best.pt")["eval"]
-        return (row["ext_success"], row["nav_success"], row["return"])
+        return _score(load_checkpoint(self.out / "best.pt")["eval"])
 
     # ------------------------------------------------------------------ the loop
     def run(self) -> dict:
@@ -279,7 +281,7 @@ class Trainer:
             self._load_checkpoint(self.resume_from)
             for log in ("train.csv", "eval.csv"):  # the killed stretch is logged again
                 _drop_rows_after(self.out / log, self.step)
-            self.best = max(self.best, self._kept_best())
+            self.best = self._kept_best()
         self._write_run_files()
         c, t = self.cfg, self.cfg.train
         envs = make_envs(c, t.n_envs)
@@ -388,9 +390,8 @@ class Trainer:
         log = _CsvLog(self.out / "eval.csv", resume=True)
         log.write(row)
         log.close()
-        score = (r["ext_success"], r["nav_success"], r["return_mean"])  # return breaks ties
-        if score > tuple(self.best):
-            self.best = score
+        if _score(row) > self.best:
+            self.best = _score(row)
             atomic_save(self._policy_dict() | {"eval": row}, self.out / "best.pt")
         return row
 
@@ -431,6 +432,11 @@ def _step_wait(envs, pending):
     return envs.step(pending) if pending is not None else envs.step_wait()
 
 
+def _score(row: dict) -> tuple:
+    """An ``eval.csv`` row's rank: extinguishing, then navigation success; return breaks ties."""
+    return (row["ext_success"], row["nav_success"], row["return"])
+
+
 def _drop_rows_after(path: Path, step: int) -> None:
     """Rewrite the CSV log ``path`` without its rows past ``step``.
 
@@ -469,10 +475,9 @@ def _rewrite_rows(path: Path, change) -> int:
     kept = change(rows, head.index("step"))
     if len(kept) == len(lines) - 1:
         return 0
-    tmp = path.with_name(path.name + ".tmp")
-    with tmp.open("w", newline="") as fh:
-        csv.writer(fh).writerows([head, *kept])
-    os.replace(tmp, path)
+    text = io.StringIO()
+    csv.writer(text).writerows([head, *kept])
+    atomic_write_text(path, text.getvalue())
     return len(lines) - 1 - len(kept)
 
 

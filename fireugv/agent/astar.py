@@ -401,11 +401,10 @@ def astar(blocked: np.ndarray, unknown: np.ndarray, start, goal_mask: np.ndarray
     """
     if not goal_mask.any():
         return []
-    free = (~blocked).view(np.uint8) if blocked.dtype == bool else (blocked == 0).astype(np.uint8)
-    free = free.copy()
+    free = (blocked == 0).astype(np.uint8)
     free[start] = 1  # the search leaves its start whatever the grid says there
     _, labels = cv2.connectedComponents(free, connectivity=8)
-    if not goal_mask[labels == labels[start]].any():
+    if not (labels[goal_mask] == labels[start]).any():
         return []
     return _search(blocked, unknown, start, goal_mask, target, unknown_cost)
 
