@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 
@@ -106,9 +107,34 @@ class GridSpec:
         xmin, xmax, ymin, ymax = self.extent
         return xmin <= x <= xmax and ymin <= y <= ymax
 
+    def coarsened(self, k: int) -> GridSpec:
+        """The grid of k x k blocks of this one's cells, from the same corner (a last partial row
+        or column of blocks is left out, as ``block_any`` and ``block_all`` leave it)."""
+        return GridSpec(self.origin_x, self.origin_y, self.resolution * k, self.width // k,
+                        self.height // k)  # fmt: skip
+
     @staticmethod
     def covering(xmin: float, ymin: float, xmax: float, ymax: float, resolution: float) -> GridSpec:
         """The grid of ``resolution`` whose cells cover the rectangle."""
         w = int(np.ceil((xmax - xmin) / resolution - 1e-9))
         h = int(np.ceil((ymax - ymin) / resolution - 1e-9))
         return GridSpec(float(xmin), float(ymin), float(resolution), max(w, 1), max(h, 1))
+
+
+def block_any(mask: np.ndarray, k: int) -> np.ndarray:
+    """(height // k, width // k) bool: whether any cell of each k x k block of ``mask`` (bool, or
+    uint8 with 0 for False) is set; the blocks of ``GridSpec.coarsened(k)``."""
+    return _pool(mask, k, cv2.dilate)
+
+
+def block_all(mask: np.ndarray, k: int) -> np.ndarray:
+    """(height // k, width // k) bool: whether every cell of each k x k block of ``mask`` is set."""
+    return _pool(mask, k, cv2.erode)
+
+
+def _pool(mask: np.ndarray, k: int, op) -> np.ndarray:
+    # a k x k max (min) filter anchored at its corner, read at each block's corner: 0.1 ms against
+    # 3.5 ms for numpy's reshape(h, k, w, k).any(axis=(1, 3)) on a 640 x 640 grid (measured once)
+    h, w = mask.shape[0] // k, mask.shape[1] // k
+    m = np.ascontiguousarray(mask.view(np.uint8) if mask.dtype == bool else mask)
+    return op(m, np.ones((k, k), np.uint8), anchor=(0, 0))[: h * k : k, : w * k : k] != 0

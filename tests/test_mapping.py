@@ -14,6 +14,7 @@ from fireugv.config import LidarConfig, MappingConfig, OdometryConfig, SimConfig
 from fireugv.demo import ScriptedDriver
 from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
+from fireugv.grid import GridSpec, block_all, block_any
 from fireugv.mapping import (
     GroundTruthPose,
     KissIcpOdometry,
@@ -57,6 +58,26 @@ def test_flat_cells_are_world_to_cell_of_the_inside_points():
     np.testing.assert_array_equal(inside_flat, inside)
     np.testing.assert_array_equal(flat, rc[inside, 0] * spec.width + rc[inside, 1])
     assert 0 < inside.sum() < len(xy)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_block_pooling_is_any_and_all_over_the_coarsened_grids_blocks(k):
+    spec = GridSpec(-1.0, 2.0, 0.05, 47, 31)  # neither side a multiple of 2 or 3
+    mask = np.random.default_rng(k).random(spec.shape) < 0.3
+    mask[: 3 * k, : 3 * k] = True  # some blocks all set, so that block_all has some True
+    coarse = spec.coarsened(k)
+    (h, w), axes = coarse.shape, (1, 3)
+    blocks = mask[: h * k, : w * k].reshape(h, k, w, k)
+    for pooled, want in ((block_any, blocks.any(axis=axes)), (block_all, blocks.all(axis=axes))):
+        for m in (mask, mask.astype(np.uint8) * 255, mask[:, ::-1][:, ::-1]):  # uint8, strided
+            got = pooled(m, k)
+            assert got.dtype == bool and got.shape == coarse.shape
+            np.testing.assert_array_equal(got, want)
+    n_all, n_any = block_all(mask, k).sum(), block_any(mask, k).sum()
+    assert 0 < n_all <= n_any < h * w and (n_all < n_any) == (k > 1)
+    # the coarse cell of a fine cell's centre is the block that holds it
+    rc = np.array([[2 * k + 1, 5 * k + k - 1]])
+    assert (coarse.world_to_cell(spec.cell_to_world(rc))[0] == rc // k).all()
 
 
 def test_grid_marks_wall_occupied_and_corridor_free():

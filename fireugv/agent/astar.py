@@ -27,7 +27,7 @@ import cv2
 import numpy as np
 
 from ..geometry import wrap_angle
-from ..grid import GridSpec
+from ..grid import GridSpec, block_all, block_any
 from ..types import Action, Belief
 
 SQRT2 = math.sqrt(2.0)
@@ -198,24 +198,21 @@ class AStarPolicy:
 
     _moving = False
 
-    def _blocks(self, b: Belief, grid: np.ndarray) -> np.ndarray:
-        """``grid`` (on ``b.spec``) as (h, k, w, k) blocks of the coarse planning grid's cells."""
-        k = max(1, int(round(self.cfg.plan_cell / b.spec.resolution)))
-        h, w = b.spec.height // k, b.spec.width // k
-        return grid[: h * k, : w * k].reshape(h, k, w, k)
+    def _block(self, b: Belief) -> int:
+        """k: the coarse planning grid's cells are k x k blocks of ``b.spec``'s."""
+        return max(1, int(round(self.cfg.plan_cell / b.spec.resolution)))
 
     def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
         """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
         c, s = self.cfg, b.spec
-        occ = self._blocks(b, b.occupancy)
-        h, k, w, _ = occ.shape
-        spec = GridSpec(s.origin_x, s.origin_y, s.resolution * k, w, h)
-        blocked = (occ >= c.occupied_u8).any(axis=(1, 3))
+        k, occ = self._block(b), b.occupancy
+        spec = s.coarsened(k)
+        blocked = block_any(occ >= c.occupied_u8, k)
         self.bumps = [bp for bp in self.bumps if bp[2] > self.t]
         if self.bumps:
             rc, inside = spec.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
             blocked[rc[inside, 0], rc[inside, 1]] = True
-        unknown = ((occ > c.free_u8) & (occ < c.occupied_u8)).all(axis=(1, 3))
+        unknown = block_all((occ > c.free_u8) & (occ < c.occupied_u8), k)
         r = int(math.ceil(c.inflate / spec.resolution))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
@@ -270,7 +267,7 @@ class AStarPolicy:
         c = self.cfg
         if not c.search or b.searched is None:
             return np.zeros_like(known_free)
-        fresh = ~self._blocks(b, b.searched).any(axis=(1, 3)) & known_free
+        fresh = ~block_any(b.searched, self._block(b)) & known_free
         r = max(1, int(round(c.search_min / spec.resolution / 2)))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         fresh = cv2.morphologyEx(fresh.astype(np.uint8), cv2.MORPH_OPEN, disk).astype(bool)

@@ -25,7 +25,7 @@ import cv2
 import numpy as np
 
 from ..geometry import Pose2
-from ..grid import GridSpec
+from ..grid import GridSpec, block_all, block_any
 
 FREE_U8, OCCUPIED_U8 = 90, 170  # occupancy thresholds, as the A* baseline's defaults
 NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
@@ -40,18 +40,18 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
     window is the square of half-side ``half`` [m] around ``pose``, aligned with its heading.
     """
     k = max(1, int(round(cell / spec.resolution)))
-    h, w = spec.height // k, spec.width // k
-    coarse = GridSpec(spec.origin_x, spec.origin_y, spec.resolution * k, w, h)
+    coarse = spec.coarsened(k)
+    h, w = coarse.shape
     occ = np.ascontiguousarray(occupancy_u8)
     _, occupied = cv2.threshold(occ, OCCUPIED_U8 - 1, 1, cv2.THRESH_BINARY)
-    blocked = _pool(occupied, k, h, w, cv2.dilate)  # any cell of the block
-    unknown = _pool(cv2.inRange(occ, FREE_U8 + 1, OCCUPIED_U8 - 1), k, h, w, cv2.erode)  # every
+    blocked = block_any(occupied, k).view(np.uint8)  # 0/1, for the mask arithmetic below
+    unknown = block_all(cv2.inRange(occ, FREE_U8 + 1, OCCUPIED_U8 - 1), k).view(np.uint8)
     free = (1 - blocked) & (1 - unknown)
     (sr, sc), inside = coarse.world_to_cell(np.array([pose.x, pose.y]))
     if not inside:
         return None
     free[sr, sc] = 1  # the robot stands on its block, whatever the map says
-    looked = _pool(np.ascontiguousarray(searched), k, h, w, cv2.dilate)
+    looked = block_any(searched, k).view(np.uint8)
     fresh = cv2.morphologyEx(free & (1 - looked), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
     goal = free & (cv2.dilate(unknown, np.ones((3, 3), np.uint8)) | fresh)
     cv2.circle(goal, (int(sc), int(sr)), int(skip / coarse.resolution), 0, -1)
@@ -96,11 +96,3 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
     exit_xy = coarse.cell_to_world(np.array(last_out))
     goal_xy = coarse.cell_to_world(np.array(hit))
     return (float(exit_xy[0]), float(exit_xy[1])), (float(goal_xy[0]), float(goal_xy[1]))
-
-
-def _pool(mask: np.ndarray, k: int, h: int, w: int, op) -> np.ndarray:
-    """(h, w) uint8 0/1: ``op`` (``cv2.dilate``: any, ``cv2.erode``: all) over each k x k block of
-    ``mask`` (bool, or uint8 with 0 for False)."""
-    m = mask.view(np.uint8) if mask.dtype == bool else mask
-    pooled = op(m, np.ones((k, k), np.uint8), anchor=(0, 0))[: h * k : k, : w * k : k]
-    return (pooled != 0).view(np.uint8)
