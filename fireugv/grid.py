@@ -132,6 +132,17 @@ def block_all(mask: np.ndarray, k: int) -> np.ndarray:
     return _pool(mask, k, cv2.erode)
 
 
+def block_occupancy(occupancy_u8: np.ndarray, k: int, free_u8: int, occupied_u8: int):
+    """(blocked, unknown) bool masks over the k x k blocks of a uint8 occupancy grid: a block is
+    blocked when any of its cells is at least ``occupied_u8``, unknown when every cell lies strictly
+    between ``free_u8`` and ``occupied_u8``."""
+    occ = np.ascontiguousarray(occupancy_u8)
+    return (
+        block_any(occ >= occupied_u8, k),
+        block_all((occ > free_u8) & (occ < occupied_u8), k),
+    )
+
+
 def _pool(mask: np.ndarray, k: int, op) -> np.ndarray:
     # a k x k max (min) filter anchored at its corner, read at each block's corner: 0.1 ms against
     # 3.5 ms for numpy's reshape(h, k, w, k).any(axis=(1, 3)) on a 640 x 640 grid (measured once)

@@ -69,8 +69,8 @@ def test_block_pooling_is_any_and_all_over_the_coarsened_grids_blocks(k):
     (h, w), axes = coarse.shape, (1, 3)
     blocks = mask[: h * k, : w * k].reshape(h, k, w, k)
     for pooled, want in ((block_any, blocks.any(axis=axes)), (block_all, blocks.all(axis=axes))):
-        for m in (mask, mask.astype(np.uint8) * 255, mask[:, ::-1][:, ::-1]):  # uint8, strided
-            got = pooled(m, k)
+        for m in (mask, mask.astype(np.uint8) * 255, np.pad(mask, ((0, 0), (0, 1)))[:, :-1]):
+            got = pooled(m, k)  # bool, uint8 and a non-contiguous view
             assert got.dtype == bool and got.shape == coarse.shape
             np.testing.assert_array_equal(got, want)
     n_all, n_any = block_all(mask, k).sum(), block_any(mask, k).sum()

@@ -27,7 +27,7 @@ import cv2
 import numpy as np
 
 from ..geometry import wrap_angle
-from ..grid import GridSpec, block_all, block_any
+from ..grid import GridSpec, block_any, block_occupancy
 from ..types import Action, Belief
 
 SQRT2 = math.sqrt(2.0)
@@ -205,14 +205,13 @@ class AStarPolicy:
     def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
         """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
         c, s = self.cfg, b.spec
-        k, occ = self._block(b), b.occupancy
+        k = self._block(b)
         spec = s.coarsened(k)
-        blocked = block_any(occ >= c.occupied_u8, k)
+        blocked, unknown = block_occupancy(b.occupancy, k, c.free_u8, c.occupied_u8)
         self.bumps = [bp for bp in self.bumps if bp[2] > self.t]
         if self.bumps:
             rc, inside = spec.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
             blocked[rc[inside, 0], rc[inside, 1]] = True
-        unknown = block_all((occ > c.free_u8) & (occ < c.occupied_u8), k)
         r = int(math.ceil(c.inflate / spec.resolution))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)

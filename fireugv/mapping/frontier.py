@@ -25,7 +25,7 @@ import cv2
 import numpy as np
 
 from ..geometry import Pose2
-from ..grid import GridSpec, block_all, block_any
+from ..grid import GridSpec, block_any, block_occupancy
 
 FREE_U8, OCCUPIED_U8 = 90, 170  # occupancy thresholds, as the A* baseline's defaults
 NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
@@ -42,10 +42,8 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
     k = max(1, int(round(cell / spec.resolution)))
     coarse = spec.coarsened(k)
     h, w = coarse.shape
-    occ = np.ascontiguousarray(occupancy_u8)
-    _, occupied = cv2.threshold(occ, OCCUPIED_U8 - 1, 1, cv2.THRESH_BINARY)
-    blocked = block_any(occupied, k).view(np.uint8)  # 0/1, for the mask arithmetic below
-    unknown = block_all(cv2.inRange(occ, FREE_U8 + 1, OCCUPIED_U8 - 1), k).view(np.uint8)
+    blocked, unknown = block_occupancy(occupancy_u8, k, FREE_U8, OCCUPIED_U8)
+    blocked, unknown = blocked.view(np.uint8), unknown.view(np.uint8)  # 0/1, for the arithmetic
     free = (1 - blocked) & (1 - unknown)
     (sr, sc), inside = coarse.world_to_cell(np.array([pose.x, pose.y]))
     if not inside:
