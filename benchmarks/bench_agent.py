@@ -459,7 +459,7 @@ def _policy(kind: str, path: str | None, seed: int):
         from fireugv.agent.policy import DQNPolicy
 
         return DQNPolicy(path, seed=seed)
-    from fireugv.agent.astar import RandomPolicy
+    from fireugv.agent.random_policy import RandomPolicy
 
     return RandomPolicy(seed)
 

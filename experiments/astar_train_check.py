@@ -7,8 +7,8 @@
 One episode per seed 0..N-1 (map drawn by the env from the seed), 500 steps at most, in the env of
 ``--config``; prints one Markdown row per episode and the totals per A* variant, with how the
 baseline spent its steps (``drive``: FORWARD, ``turn``: turning on the spot). The variants: the
-defaults (``AStarConfig()``), ``--compare-search`` adds the defaults without the search goals (floor
-the camera has not looked at), and each ``--variant`` the defaults with those ``AStarConfig`` fields
+defaults (``HeuristicConfig()``), ``--compare-search`` adds the defaults without the search goals (floor
+the camera has not looked at), and each ``--variant`` the defaults with those ``HeuristicConfig`` fields
 changed (``--variant lookahead=1.2,aim_tol=0.6``); every variant runs the same episodes.
 """
 
@@ -18,7 +18,8 @@ import argparse
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
+from fireugv.agent.heuristic import make_heuristic, parse_fields
+from fireugv.config import HeuristicConfig
 from fireugv.env import FireUGVEnv
 from fireugv.sim.mapfile import held_out
 from fireugv.train import load_run_config
@@ -26,7 +27,7 @@ from fireugv.types import Action
 
 
 def parse_variant(text: str) -> dict:
-    """``"a=1,b=true"`` -> ``{"a": 1.0, "b": True}``, each field checked against ``AStarConfig``."""
+    """``"a=1,b=true"`` -> ``{"a": 1.0, "b": True}``, each field checked against ``HeuristicConfig``."""
     try:
         return parse_fields(text)
     except ValueError as e:
@@ -37,7 +38,7 @@ def episode(job: tuple) -> dict:
     maps, env_cfg, seed, name, fields = job
     env = FireUGVEnv(maps, env_cfg)
     obs, info = env.reset(seed=seed)
-    policy, t0 = AStarPolicy(AStarConfig(**fields)), time.perf_counter()
+    policy, t0 = make_heuristic(HeuristicConfig(**fields)), time.perf_counter()
     drive = turn = 0
     while True:
         a = policy.act(obs, env.belief())
@@ -54,7 +55,7 @@ def episode(job: tuple) -> dict:
 
 
 def run(maps="maps/train", episodes=20, config=None, variants=None, workers=2) -> list[dict]:
-    """Rows of every variant (name -> AStarConfig fields; default: the defaults) on seeds 0..N-1."""
+    """Rows of every variant (name -> HeuristicConfig fields; default: the defaults) on seeds 0..N-1."""
     env_cfg = load_run_config(config).env if config else None  # read once, not per episode
     variants = variants or {"default": {}}
     jobs = [(maps, env_cfg, seed, n, f) for n, f in variants.items() for seed in range(episodes)]

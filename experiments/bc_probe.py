@@ -34,11 +34,12 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
 from fireugv.agent.demo import expert_steps
 from fireugv.agent.dqn import obs_to_arrays
+from fireugv.agent.heuristic import make_heuristic, parse_fields
 from fireugv.agent.networks import QNetwork
 from fireugv.agent.replay import saved_demonstrations
+from fireugv.config import HeuristicConfig
 from fireugv.env import FireUGVEnv
 from fireugv.grid import GridSpec
 from fireugv.observation import UNKNOWN, ObservationBuilder
@@ -69,11 +70,11 @@ class WideView:
         return np.stack(out)
 
 
-def collect(maps: str, episodes: int, seed: int, astar_cfg: AStarConfig, config: str) -> dict:
+def collect(maps: str, episodes: int, seed: int, astar_cfg: HeuristicConfig, config: str) -> dict:
     env_cfg = load_run_config(config).env
     env, wide = FireUGVEnv(maps, env_cfg), WideView(env_cfg.observation)
     rows = {"local": [], "wide": [], "velocity": [], "action": []}
-    for obs, b, a in expert_steps(env, AStarPolicy(astar_cfg), range(seed, seed + episodes)):
+    for obs, b, a in expert_steps(env, make_heuristic(astar_cfg), range(seed, seed + episodes)):
         g, v = obs_to_arrays(obs)
         for key, x in (("local", g[0]), ("wide", wide(b)), ("velocity", v[0]), ("action", a)):
             rows[key].append(x)
@@ -177,7 +178,7 @@ def main(argv: list[str] | None = None) -> dict:
     c.add_argument("--maps", default="maps/val")
     c.add_argument("--episodes", type=int, default=6)
     c.add_argument("--seed", type=int, default=5000)
-    c.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]", help="AStarConfig fields")
+    c.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]", help="HeuristicConfig fields")
     c.add_argument("--config", default="configs/main.yaml", help="the env of this preset")
     c.add_argument("--out", required=True)
     f = sub.add_parser("fit", help="behaviour cloning on TRAIN, accuracy on held-out and --test")
@@ -195,7 +196,7 @@ def main(argv: list[str] | None = None) -> dict:
         if held_out(args.maps):
             raise SystemExit(f"{args.maps}: imitation is probed on maps/train or maps/val")
         try:
-            astar_cfg = AStarConfig(**parse_fields(args.astar))
+            astar_cfg = HeuristicConfig(**parse_fields(args.astar))
         except ValueError as e:
             raise SystemExit(f"--astar {args.astar}: {e}") from None
         d = collect(args.maps, args.episodes, args.seed, astar_cfg, args.config)

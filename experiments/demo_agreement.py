@@ -10,7 +10,7 @@ A*'s. With ``--replay`` (a run's checkpointed replay), the same is done on a sam
 demonstration transitions the policy was trained on. A policy that matches A* far better on the
 replay's states than on fresh ones has learned those states, not the rule behind them. Part of the
 gap is A*'s own memory (its plan, its stuck counter), which no single observation shows. ``--astar``
-sets ``AStarConfig`` fields, to compare with the A* that made a run's demonstrations
+sets ``HeuristicConfig`` fields, to compare with the A* that made a run's demonstrations
 (``sight=0,spray_patience=0`` for runs before session 5's sight lines). maps/test is refused.
 """
 
@@ -26,11 +26,12 @@ import gymnasium as gym
 import numpy as np
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
-from fireugv.agent.astar import AStarConfig, AStarPolicy, parse_fields
 from fireugv.agent.demo import expert_steps
 from fireugv.agent.dqn import obs_to_arrays
+from fireugv.agent.heuristic import make_heuristic, parse_fields
 from fireugv.agent.policy import DQNPolicy
 from fireugv.agent.replay import saved_demonstrations
+from fireugv.config import HeuristicConfig
 from fireugv.sim.mapfile import held_out
 from fireugv.types import Action
 
@@ -56,12 +57,12 @@ def agreement(expert: np.ndarray, chosen: np.ndarray) -> dict:
             "per_expert_action": per, "confusion": conf.tolist()}  # fmt: skip
 
 
-def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg: AStarConfig):
+def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg: HeuristicConfig):
     """(grid, velocity, A* action) at every state of ``episodes`` A*-driven episodes."""
     env = gym.make("FireUGV-v0", maps=maps, config=pol.config.env)
     seeds = range(seed, seed + episodes)
     steps = [
-        (*obs_to_arrays(obs), a) for obs, _, a in expert_steps(env, AStarPolicy(astar_cfg), seeds)
+        (*obs_to_arrays(obs), a) for obs, _, a in expert_steps(env, make_heuristic(astar_cfg), seeds)
     ]
     env.close()
     grid, vel, act = zip(*steps)
@@ -88,14 +89,14 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--episodes", type=int, default=6)
     ap.add_argument("--seed", type=int, default=5000)
     ap.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]",
-                    help="the A*'s AStarConfig fields, as the run's demonstrator had them "
+                    help="the A*'s HeuristicConfig fields, as the run's demonstrator had them "
                     "(sight=0,spray_patience=0: session 4's A*)")  # fmt: skip
     ap.add_argument("--json", help="also write the numbers here")
     args = ap.parse_args(argv)
     if held_out(args.maps):
         raise SystemExit(f"{args.maps}: agreement is read on maps/train or maps/val")
     try:
-        astar_cfg = AStarConfig(**parse_fields(args.astar))
+        astar_cfg = HeuristicConfig(**parse_fields(args.astar))
     except ValueError as e:
         raise SystemExit(f"--astar {args.astar}: {e}") from None
     pol = DQNPolicy(args.policy)

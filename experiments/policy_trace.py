@@ -26,9 +26,10 @@ import gymnasium as gym
 import numpy as np
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
-from fireugv.agent.astar import AStarConfig, AStarPolicy
+from fireugv.agent.heuristic import make_heuristic
 from fireugv.agent.policy import DQNPolicy
 from fireugv.agent.shield import ForwardShield
+from fireugv.config import HeuristicConfig
 from fireugv.reward import nearest_fire_distance
 from fireugv.train import load_run_config, training_env_config
 from fireugv.types import Action
@@ -47,7 +48,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
     )
     args = ap.parse_args(argv)
     if args.policy == "astar":
-        pol, config = AStarPolicy(), load_run_config(args.config)
+        pol, config = make_heuristic(), load_run_config(args.config)
     else:
         pol = DQNPolicy(args.policy)
         config = pol.config
@@ -92,7 +93,7 @@ def fire_sighting(env, info: dict, seen, after: list, crop: np.ndarray):
     below the threshold."""
     if info["burning"] == 0:
         return seen
-    hot = AStarConfig.heat_threshold
+    hot = HeuristicConfig.heat_threshold
     if seen is None and env.heat.as_uint8().max() < hot:
         return None  # the path distance is needed only from the sighting on
     d = nearest_fire_distance(env.truth, env.distance)
@@ -106,7 +107,7 @@ def line(row: dict) -> str:
     info, seen, after = row["info"], row["seen"], row["after"]
     found = "never held fire-level heat" if seen is None else (
         f"held fire-level heat from step {seen[0]} at {seen[1]:.1f} m (heat crop max {seen[2]}, "
-        f"{seen[3]} pixels at {AStarConfig.heat_threshold}), nearest after "
+        f"{seen[3]} pixels at {HeuristicConfig.heat_threshold}), nearest after "
         f"{min(after):.1f} m, at the end {after[-1]:.1f} m"
     )  # fmt: skip
     terms = {k: round(v, 1) for k, v in row["terms"].items()}

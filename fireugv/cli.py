@@ -227,8 +227,12 @@ def build_parser() -> argparse.ArgumentParser:
         "evaluate", help="run policies on fixed-seed episodes: paper metrics, tests, table, PNGs"
     )
     p.add_argument(
-        "--policy", required=True, help="astar, random, or a DQN checkpoint (runs/X/best.pt)"
-    )
+        "--policy", required=True,
+        help="astar (the paper's frontier baseline), astar_viewpoint (camera-viewpoint search), "
+             "random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a labelled "
+             "ground-truth variant: astar_fires / viewpoint_fires (the true fires in the heat "
+             "belief) or oracle (true building, fires and pose: the task's ceiling)",
+    )  # fmt: skip
     p.add_argument(
         "--vs", help="a second policy on the same episodes (adds the t-test and chi-square tests)"
     )

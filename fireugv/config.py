@@ -614,6 +614,129 @@ class TrainConfig:
 
 
 @dataclass(frozen=True)
+class HeuristicConfig:
+    """The heuristic searcher (``fireugv.agent.heuristic``): plan on the SLAM occupancy grid toward
+    the nearest fire in the heat belief, search with camera viewpoints while none is, spray in reach.
+
+    ``search`` picks the variant: ``frontier`` (the paper's baseline: frontier exploration, the
+    default) or ``viewpoint`` (camera-viewpoint search; ``heuristic_preset("viewpoint")``)."""
+
+    search: str = "frontier"
+    """``frontier``: the nearest frontier or unsearched floor cell (the paper's baseline, and the
+    default: 83 % / 67 % on 12 maps/val episodes against the viewpoint searcher's 33-50 %,
+    ``results/searcher/``); ``viewpoint``: goals are camera poses that see unsearched floor,
+    scored by gain over time to reach (``fireugv.agent.heuristic``)"""
+    plan_cell: float = 0.1
+    """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
+    inflate: float = 0.25
+    """[m] occupied cells grow by this (the robot radius)"""
+    occupied_u8: int = 170
+    """[-] occupancy value from which a cell is an obstacle"""
+    free_u8: int = 90
+    """[-] occupancy value below which a cell is known free"""
+    unknown_cost: float = 2.0
+    """[-] cost multiplier of moving through unknown cells"""
+    heat_threshold: int = 150
+    """[-] heat value (0-255) from which a cell is taken for a fire"""
+    spray_reach: float = 0.75
+    """[m] spray when the fire's nearest hot cell (its near surface) is this close to the robot
+    centre: the robot's edge then within 0.5 m of the fire (navigation success), the nozzle in reach"""
+    spray_cone: float = math.radians(30)
+    """[rad] spray only when the fire is within this bearing (else turn toward it)"""
+    spray_aim: float = math.radians(30)
+    """[rad] viewpoint searcher: while spraying, turn back toward the fire's centre once it is off
+    by more than this (the cone is 30 deg each side: the fire is kept in it until it is out)"""
+    spray_patience: int = 24
+    """[steps] after this many SPRAY steps at one fire, take it for out (0 = never): its heat can
+    outlast it where the camera cannot look at those cells again. 24 steps is 6 s of spray, twice
+    what a fire at full intensity takes under full exposure"""
+    spray_forget: float = 0.6
+    """[m] heat within this of a fire taken for out is no goal for the rest of the episode"""
+    aim_tol: float = math.radians(25)
+    """[rad] drive forward when the look-ahead point is within this bearing, else turn"""
+    lookahead: float = 0.6
+    """[m] look-ahead distance along the path (without ``sight``, or when no point is in sight)"""
+    sight: float = 2.5
+    """[m] aim at the farthest path point within this path length that a straight line reaches
+    through the inflated planning grid (0 = the fixed look-ahead point)"""
+    replan_every: int = 4
+    """[steps] replan at least this often"""
+    search_every: int = 8
+    """[steps] viewpoint search: score the viewpoints again this often (the path in between)"""
+    bump_memory: int = 80
+    """[steps] a spot where the robot pushed without moving stays an obstacle this long"""
+    commit: bool = True
+    """keep an exploration goal until it is reached or stops being worth it (no zig-zag between
+    two goals whose costs take turns at being the lowest)"""
+    goal_reached: float = 0.4
+    """[m] an exploration goal this close counts as reached"""
+    search_unsearched: bool = True
+    """frontier search: explore toward known-free floor the camera has not looked at, too"""
+    search_min: float = 0.3
+    """[m] unsearched floor narrower than this (specks, strips along walls) is not a goal"""
+    search_skip: float = 0.8
+    """[m] unsearched floor this close to the robot is not a goal (the camera cannot look down at
+    its own wheels)"""
+    view_range: float = 6.0
+    """[m] viewpoint search: floor within this of the camera counts as revealed by a view (the heat
+    grid takes pixels to 8 m; far floor is seen at grazing angles)"""
+    view_fov: float = math.radians(80)
+    """[rad] horizontal field of view a viewpoint's gain is counted over (the 64 x 48 camera's is
+    86 deg at its 70 deg vertical field of view; a little less keeps its edges out)"""
+    view_rays: int = 72
+    """[-] rays of a viewpoint's ray cast round the full circle"""
+    view_spacing: float = 0.4
+    """[m] candidate viewpoints: known-free cells on a lattice of this spacing"""
+    view_unknown: bool = True
+    """unknown cells in view count as gain too (the LiDAR has not reached them: a corridor going on
+    past its range, a room behind a doorway), beside known-free floor the camera has not looked at"""
+    view_min_gain: float = 0.6
+    """[m^2] a viewpoint that reveals less unsearched floor than this is no goal"""
+    view_time0: float = 2.0
+    """[s] score = gain / (time to reach and turn + this): the constant keeps a viewpoint next to
+    the robot from winning on a speck"""
+    speed: float = 0.8
+    """[m/s] forward speed in the viewpoint's time to reach (the robot's ``max_speed``)"""
+    turn_rate: float = 1.2
+    """[rad/s] turn rate in the viewpoint's time to turn (the robot's ``turn_rate``)"""
+    view_keep: float = 0.5
+    """[-] the committed viewpoint is dropped when its score falls below this fraction of the best"""
+    goal_timeout: int = 40
+    """[steps] a goal whose path length has not shrunk for this long is blacklisted"""
+    blacklist_steps: int = 200
+    """[steps] a blacklisted goal's neighbourhood is no goal for this long"""
+    blacklist_radius: float = 0.6
+    """[m] ... within this of it"""
+    transient_cost: float = 6.0
+    """[-] cost multiplier of moving through cells seen free before and blocked now (a door that
+    closed, a cart): plans may go through them and wait there (0 = off: blocked is blocked)"""
+    door_wait: int = 30
+    """[steps] in front of such a blocked passage, wait this long for it to open; then it counts as
+    closed (blocked) for ``door_retry`` steps and the plan goes elsewhere"""
+    door_retry: int = 100
+    """[steps] a passage given up on is tried again after this long"""
+
+
+HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
+    "default": {},
+    "viewpoint": {"search": "viewpoint", "spray_patience": 40, "spray_aim": math.radians(15)},
+    "oracle": {"search": "viewpoint", "spray_patience": 40, "spray_aim": math.radians(15)},
+}
+"""named ``HeuristicConfig`` overrides. ``default`` is the paper's baseline (A* toward the hottest
+detection, frontier exploration, threshold detection and spray); ``viewpoint`` the camera-viewpoint
+searcher; ``oracle`` the searcher on the ground-truth belief (``fireugv.oracle``): its planner
+goes through door leaves and carts it knows will clear (``Belief.passable``), and waits
+``door_wait`` steps at one before it plans elsewhere"""
+
+
+def heuristic_preset(name: str) -> HeuristicConfig:
+    """``HeuristicConfig`` of a named preset (``HEURISTIC_PRESETS``); ``ConfigError`` names the known."""
+    if name not in HEURISTIC_PRESETS:
+        raise ConfigError(f"heuristic preset {name!r}: expected one of {', '.join(HEURISTIC_PRESETS)}")
+    return override(HeuristicConfig(), HEURISTIC_PRESETS[name], f"heuristic[{name}]")
+
+
+@dataclass(frozen=True)
 class RunConfig:
     """A training run: the env, the agent, its replay, the learner's speed options, the loop."""
 
@@ -622,6 +745,8 @@ class RunConfig:
     replay: ReplayConfig = field(default_factory=ReplayConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
+    heuristic: HeuristicConfig = field(default_factory=HeuristicConfig)
+    """the heuristic searcher: the A* baseline evaluated beside the DQN, and its demonstrator"""
 
 
 def from_dict(cls: type, data: dict[str, Any]) -> Any:

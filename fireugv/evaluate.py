@@ -1,11 +1,22 @@
 """``fireugv evaluate``: run policies over a map set on the same fixed-seed episodes and report the
 paper's metrics with 95 % intervals and its tests.
 
+Episodes are spread evenly over the maps, as the paper's protocol does: episode ``i`` (seed
+``seed + i``) runs on map ``i mod n`` of the set's sorted files, its fires and spawn drawn from its
+seed, so 50 episodes on 5 maps are 10 per map, the same for every policy.
+
 Metrics per policy: navigation success (the robot's edge within 0.5 m of a burning fire's edge at
 some step), extinguishing success (every fire out before the step limit), time-to-extinguish [s]
-over successes and with failures counted at the limit, collisions per episode, water used, and a
-per-map breakdown. With two policies: a two-sample t-test on TTE (failures at the limit) and
-chi-square tests on both success rates (scipy).
+over successes and with failures counted at the limit, collisions per episode, water used, a
+per-map breakdown with its episode counts, and why each failed episode failed (``fireugv.failures``).
+With two policies: a two-sample t-test on TTE (failures at the limit) and chi-square tests on both
+success rates (scipy).
+
+Policies: a DQN checkpoint (``.pt``), ``random``, a ``HeuristicConfig`` YAML, and the heuristic
+presets (``HEURISTICS``): ``astar`` (the paper's baseline: frontier exploration), ``astar_viewpoint``
+(camera-viewpoint search), and labelled ground-truth variants for measuring the task's parts:
+``astar_fires`` / ``viewpoint_fires`` (the true fires painted into their heat belief) and
+``oracle`` (the true building, fires and pose: the task's ceiling; ``fireugv.oracle``).
 """
 
 from __future__ import annotations
@@ -20,14 +31,26 @@ import numpy as np
 from .config import EnvConfig
 from .errors import FireUGVError
 
-POLICIES = ("astar", "random")
+HEURISTICS = {  # name -> (HeuristicConfig preset, belief source: fireugv.oracle.SOURCES)
+    "astar": ("default", "sensors"),
+    "astar_viewpoint": ("viewpoint", "sensors"),
+    "astar_fires": ("default", "fires"),
+    "viewpoint_fires": ("viewpoint", "fires"),
+    "oracle": ("oracle", "oracle"),
+}
+POLICIES = (*HEURISTICS, "random")
+PROTOCOL = "balanced"
+"""episode i on map i mod n (the paper's protocol); recorded in results.json's meta"""
 
 
 def make_policy(name: str, seed: int):
-    from .agent.astar import AStarPolicy, RandomPolicy
+    from .agent.heuristic import make_heuristic, preset
+    from .agent.random_policy import RandomPolicy
 
-    if name == "astar":
-        return AStarPolicy()
+    if name in HEURISTICS:
+        return make_heuristic(preset(HEURISTICS[name][0]))
+    if Path(name).suffix in (".yaml", ".yml"):
+        return make_heuristic(heuristic_file(name))
     if name == "random":
         return RandomPolicy(seed)
     if Path(name).suffix == ".pt":
@@ -35,8 +58,35 @@ def make_policy(name: str, seed: int):
 
         return DQNPolicy(name, seed=seed)
     raise FireUGVError(
-        f"--policy {name!r}: expected one of {', '.join(POLICIES)} or a checkpoint .pt"
+        f"--policy {name!r}: expected one of {', '.join(POLICIES)}, a checkpoint .pt, or a "
+        "HeuristicConfig .yaml"
     )
+
+
+def heuristic_file(path: str):
+    """``HeuristicConfig`` from a YAML of its fields (the defaults for the rest); a clear error
+    names the file and field."""
+    from .config import HeuristicConfig, load_config
+
+    try:
+        return load_config(path, HeuristicConfig())
+    except Exception as e:
+        raise FireUGVError(f"--policy {path}: {e}") from e
+
+
+def belief_source(name: str) -> str:
+    """What policy ``name``'s belief is made from (``fireugv.oracle.SOURCES``)."""
+    return HEURISTICS[name][1] if name in HEURISTICS else "sensors"
+
+
+def policy_config(name: str) -> dict | None:
+    """The resolved settings of a heuristic policy (for results.json), None for the others."""
+    from .agent.heuristic import preset
+    from .config import to_dict
+
+    if Path(name).suffix in (".yaml", ".yml"):
+        return to_dict(heuristic_file(name))
+    return to_dict(preset(HEURISTICS[name][0])) if name in HEURISTICS else None
 
 
 def _one_thread() -> None:
@@ -56,17 +106,27 @@ def run_episode(job: dict) -> dict:
 
     import fireugv  # noqa: F401
 
+    from .failures import EpisodeWitness
+    from .geometry import Pose2
+    from .oracle import belief_of, world_to_map
     from .record import make_recorder
 
     env = gym.make("FireUGV-v0", maps=job["maps"], config=job["config"])
     u = env.unwrapped
     policy = make_policy(job["policy"], job["seed"])
-    obs, info = env.reset(seed=job["seed"])
+    source = belief_source(job["policy"])
+    belief = belief_of(source)
+    names = [s.name for s in u.specs]
+    obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
+    policy.reset()
+    witness = EpisodeWitness(job["config"].sim.robot.radius)
     rec = make_recorder(job.get("record"))
     rec.start(u)
     path, ret = [u.truth.robot_pose.as_array()[:2]], 0.0
     while True:
-        action = policy.act(obs, u.belief())
+        b = belief(env)
+        witness.update(u.truth, b, Pose2() if source == "oracle" else world_to_map(env))
+        action = policy.act(obs, b)
         obs, r, terminated, truncated, info = env.step(action)
         ret += r
         rec.log(u, action, r, ret)
@@ -74,6 +134,7 @@ def run_episode(job: dict) -> dict:
         if terminated or truncated:
             break
     rec.close()
+    failure, detail = witness.verdict(u.truth, job["config"].max_steps)
     dt = job["config"].sim.physics.control_dt
     out = {
         "policy": job["policy"], "seed": job["seed"], "map": info["map"], "fires": info["fires"],
@@ -81,6 +142,8 @@ def run_episode(job: dict) -> dict:
         "tte_s": info["step"] * dt if terminated else None, "tte_at_limit_s": info["step"] * dt,
         "collisions": info["collisions"], "water_used": info["water_used"], "return": ret,
         "steps": info["step"], "path": np.array(path).tolist(), "map_source": u.world.spec.source,
+        "failure": failure, "failure_detail": detail, "fire_steps": witness.first_steps(),
+        "belief": source,
     }  # fmt: skip
     env.close()
     return out
@@ -113,6 +176,8 @@ def mean_ci(x) -> tuple[float, list[float]]:
 
 
 def summarize(episodes: list[dict]) -> dict:
+    from .failures import counts
+
     n = len(episodes)
     nav = sum(e["nav_success"] for e in episodes)
     ext = sum(e["ext_success"] for e in episodes)
@@ -126,7 +191,7 @@ def summarize(episodes: list[dict]) -> dict:
         "ext_success": ext / n, "ext_success_ci": wilson(ext, n),
         "tte_mean": tte, "tte_mean_ci": tte_ci, "tte_with_failures_mean": tte_all, "tte_with_failures_ci": tte_all_ci,
         "collisions_per_episode": col, "collisions_per_episode_ci": col_ci, "water_used_mean": water,
-        "return_mean": ret,
+        "return_mean": ret, "failures": counts(episodes),
     }  # fmt: skip
 
 
@@ -172,7 +237,7 @@ def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Pat
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     cfg = config or EnvConfig()
-    jobs = [{"policy": p, "maps": str(maps), "seed": seed + i, "config": cfg,
+    jobs = [{"policy": p, "maps": str(maps), "seed": seed + i, "episode": i, "config": cfg,
              "record": str(out / f"{Path(p).stem}_ep{i:03d}.rrd") if record is True or i < int(record) else None}
             for p in policies for i in range(episodes)]  # fmt: skip
     bar = tqdm(total=len(jobs), desc="episodes", unit="ep", disable=not progress)
@@ -197,7 +262,9 @@ def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Pat
     if len(policies) == 2:
         results["tests"] = compare(by_policy[policies[0]], by_policy[policies[1]])
     results["meta"] = {"maps": str(maps), "episodes": episodes, "seed": seed, "policies": policies,
-                       "pose": cfg.mapping.pose, "fusion": cfg.perception.mode}  # fmt: skip
+                       "pose": cfg.mapping.pose, "fusion": cfg.perception.mode, "protocol": PROTOCOL,
+                       "beliefs": {p: belief_source(p) for p in policies},
+                       "heuristic": {p: policy_config(p) for p in policies if policy_config(p)}}  # fmt: skip
     (out / "results.json").write_text(json.dumps(results, indent=2))
     (out / "episodes.json").write_text(
         json.dumps([{k: v for k, v in e.items() if k != "path"} for e in done], indent=2)
@@ -220,6 +287,22 @@ def table(results: dict, policies: list[str]) -> str:
                      f"{ci(r['ext_success'], r['ext_success_ci'], True)} | {ci(r['tte_mean'], r['tte_mean_ci'])} | "
                      f"{ci(r['tte_with_failures_mean'], r['tte_with_failures_ci'])} | "
                      f"{ci(r['collisions_per_episode'], r['collisions_per_episode_ci'])} |")  # fmt: skip
+    from .failures import CATEGORIES
+
+    lines += ["", "Failed episodes by stage (`fireugv.failures`):", "",
+              "| policy | " + " | ".join(CATEGORIES) + " |", "|---|" + "---:|" * len(CATEGORIES)]  # fmt: skip
+    for p in policies:
+        f = results[p]["failures"]
+        lines.append(f"| {p} | " + " | ".join(str(f[c]) for c in CATEGORIES) + " |")
+    lines += ["", "Per map (episodes, navigation, extinguishing):", "",
+              "| map | " + " | ".join(policies) + " |", "|---|" + "---:|" * len(policies)]  # fmt: skip
+    for m in results[policies[0]]["per_map"]:
+        cells = []
+        for p in policies:
+            r = results[p]["per_map"].get(m)
+            cells.append(f"{r['episodes']}: {100 * r['nav_success']:.0f} % / {100 * r['ext_success']:.0f} %"
+                         if r else "—")  # fmt: skip
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
     if "tests" in results:
         t = results["tests"]
         lines += ["", f"TTE t-test: t = {t['tte_t_test']['t']:.2f}, p = {t['tte_t_test']['p']:.3g}; "

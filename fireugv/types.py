@@ -136,6 +136,8 @@ class Belief:
     occupancy : (H, W) uint8, 0 free ... 255 occupied, 128 unknown.
     heat : (H, W) uint8, 0 no fire ... 255 surely fire.
     searched : (H, W) bool, cells the camera has looked at (None: not tracked).
+    passable : (H, W) bool, cells blocked now that are known to clear (door leaves, carts): only the
+        labelled oracle (``fireugv.oracle``) knows this; None from the sensors.
     """
 
     occupancy: np.ndarray
@@ -143,3 +145,4 @@ class Belief:
     spec: GridSpec
     pose: Pose2
     searched: np.ndarray | None = None
+    passable: np.ndarray | None = None

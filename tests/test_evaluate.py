@@ -9,6 +9,7 @@ import pytest
 from conftest import ROOT
 
 from fireugv.cli import main
+from fireugv.config import EnvConfig
 from fireugv.errors import FireUGVError
 from fireugv.evaluate import compare, make_policy, mean_ci, wilson
 
@@ -41,8 +42,10 @@ def test_record_k_keeps_each_policys_first_k_episodes(tmp_path):
 
 
 def test_bad_policy_name_is_a_clear_error():
-    with pytest.raises(FireUGVError, match="expected one of astar, random"):
+    with pytest.raises(FireUGVError, match="expected one of astar, astar_viewpoint, .*random"):
         make_policy("greedy", 0)
+    with pytest.raises(FireUGVError, match="nope.yaml: file not found"):
+        make_policy("nope.yaml", 0)
     with pytest.raises(FireUGVError, match="runs/x/best.pt: checkpoint not found"):
         make_policy("runs/x/best.pt", 0)
 
@@ -63,3 +66,31 @@ def test_statistics():
     t = compare(ea, eb)
     assert t["tte_t_test"]["t"] < 0 and t["tte_t_test"]["p"] < 0.01
     assert 0 < t["ext_success_chi2"]["p"] < 1
+
+
+def test_episodes_are_spread_evenly_over_the_maps_for_every_policy(tmp_path):
+    from fireugv.evaluate import evaluate
+
+    maps = ROOT / "maps" / "val"
+    res = evaluate(["random", "astar"], maps, 6, 0, tmp_path, workers=1, progress=False,
+                   config=EnvConfig(max_steps=2))  # fmt: skip
+    eps = json.loads((tmp_path / "episodes.json").read_text())
+    order = ["cross_a", "twin_halls_a", "z_corridor_a"]  # the sorted files' maps
+    for p in ("random", "astar"):
+        mine = sorted((e for e in eps if e["policy"] == p), key=lambda e: e["seed"])
+        assert [e["map"] for e in mine] == [order[i % 3] for i in range(6)]
+        assert {m: r["episodes"] for m, r in res[p]["per_map"].items()} == dict.fromkeys(order, 2)
+    assert res["meta"]["protocol"] == "balanced"
+    assert "| cross_a | 2: " in (tmp_path / "results.md").read_text(), "the per-map table counts"
+
+
+def test_every_failed_episode_has_a_stage_and_the_counts_add_up(tmp_path):
+    from fireugv.evaluate import evaluate
+    from fireugv.failures import CATEGORIES
+
+    res = evaluate(["random"], ROOT / "maps" / "val", 3, 0, tmp_path, workers=1, progress=False,
+                   config=EnvConfig(max_steps=3))  # fmt: skip
+    eps = json.loads((tmp_path / "episodes.json").read_text())
+    assert all(e["failure"] in CATEGORIES for e in eps), "3 random steps put no fire out"
+    assert sum(res["random"]["failures"].values()) == 3
+    assert "never in view" in (tmp_path / "results.md").read_text()

@@ -225,7 +225,7 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
     replay = next((run / "checkpoints").glob("replay_*.npz"))
     with pytest.raises(SystemExit, match="maps/train or maps/val"):
         mod["main"]([str(run / "checkpoints" / "last.pt"), "--maps", "maps/test"])
-    with pytest.raises(SystemExit, match="'nope=1' is not FIELD=VALUE of AStarConfig"):
+    with pytest.raises(SystemExit, match="'nope=1' is not FIELD=VALUE of HeuristicConfig"):
         mod["main"](
             [str(run / "checkpoints" / "last.pt"), "--maps", str(maps), "--astar", "nope=1"]
         )

@@ -11,7 +11,7 @@ import pytest
 from conftest import ROOT
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
-from fireugv.agent.astar import AStarPolicy
+from fireugv.agent.frontier_baseline import FrontierBaseline
 from fireugv.config import ObservationConfig
 from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
@@ -113,7 +113,7 @@ def test_env_passes_the_heat_grids_searched_mask_to_the_border_mark():
     cfg = load_run_config(str(ROOT / "configs" / "main_frontier.yaml")).env
     assert cfg.observation.border_search
     env = gym.make("FireUGV-v0", config=cfg, maps=str(ROOT / "maps" / "train" / "hall_b.yaml"))
-    u, astar = env.unwrapped, AStarPolicy()
+    u, astar = env.unwrapped, FrontierBaseline()
     obs, _ = env.reset(seed=0)
     off = ObservationBuilder(dataclasses.replace(cfg.observation, border_search=False))
     assert u.builder.unsearched_u8 == u.heat.prior_u8 > 0

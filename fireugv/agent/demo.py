@@ -19,12 +19,12 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from .astar import AStarPolicy
+from .heuristic import make_heuristic
 
 
 def expert_steps(env: gym.Env, expert, seeds):
     """Yield ``(observation, belief, action)`` at every step of the episodes ``expert`` (an
-    ``act(obs, belief)`` policy such as ``AStarPolicy``) drives in ``env``, one per seed."""
+    ``act(obs, belief)`` policy such as ``HeuristicPolicy``) drives in ``env``, one per seed."""
     for seed in seeds:
         obs, _ = env.reset(seed=seed)
         expert.reset()
@@ -44,7 +44,7 @@ class ExpertDemos(gym.Wrapper):
             raise ValueError(f"demo fraction must be in [0, 1], got {fraction}")
         self.fraction, self.until = float(fraction), int(until)
         self.rng = np.random.default_rng(seed)
-        self.expert = AStarPolicy()
+        self.expert = make_heuristic()
         self.active, self.steps = False, 0
 
     def _tag(self, obs, info: dict) -> dict:

@@ -1,4 +1,4 @@
-"""The A* baseline's parts on constructed beliefs."""
+"""The paper's frontier baseline's parts on constructed beliefs."""
 
 from __future__ import annotations
 
@@ -8,7 +8,10 @@ import cv2
 import numpy as np
 import pytest
 
-from fireugv.agent.astar import AStarConfig, AStarPolicy, astar, parse_fields
+from fireugv.agent.astar import astar
+from fireugv.agent.frontier_baseline import FrontierBaseline
+from fireugv.agent.heuristic import parse_fields
+from fireugv.config import HeuristicConfig
 from fireugv.geometry import Pose2
 from fireugv.grid import GridSpec
 from fireugv.types import Action, Belief
@@ -83,7 +86,7 @@ def belief(pose, fire=None, wall_ahead=False):
 
 
 def test_sprays_a_fire_in_reach_and_ahead_turns_to_one_beside():
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.6, 0.0))) == Action.SPRAY
     assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.0, 0.6))) == Action.TURN_LEFT
     assert pol.act(None, belief(Pose2(0, 0, 0), fire=(0.0, -0.6))) == Action.TURN_RIGHT
@@ -94,16 +97,16 @@ def test_takes_a_fire_for_out_after_its_spray_patience_and_goes_for_the_next():
     b = belief(Pose2(0, 0, 0), fire=(0.6, 0.0))
     (r, c), _ = SPEC.world_to_cell(np.array((4.0, 0.0)))
     b.heat[r, c] = 200  # a second, cooler fire farther on
-    pol = AStarPolicy(AStarConfig(spray_patience=5))
+    pol = FrontierBaseline(HeuristicConfig(spray_patience=5))
     assert [pol.act(None, b) for _ in range(5)] == [Action.SPRAY] * 5
     assert pol.act(None, b) == Action.FORWARD, "the sprayed one is out: drive to the other"
     assert pol.put_out and math.dist(pol.put_out[0], (0.6, 0.0)) < 0.1
     pol.reset()
     assert pol.put_out == [], "a new episode forgets what was put out"
-    never = AStarPolicy(AStarConfig(spray_patience=0))
+    never = FrontierBaseline(HeuristicConfig(spray_patience=0))
     assert {never.act(None, b) for _ in range(40)} == {Action.SPRAY}
     # a fire that moves on (another hottest cell beyond 0.3 m) starts its own count
-    pol = AStarPolicy(AStarConfig(spray_patience=5))
+    pol = FrontierBaseline(HeuristicConfig(spray_patience=5))
     first = belief(Pose2(0, 0, 0), fire=(0.55, -0.25))
     assert [pol.act(None, first) for _ in range(4)] == [Action.SPRAY] * 4
     other = belief(Pose2(0, 0, 0), fire=(0.55, 0.25))
@@ -111,7 +114,7 @@ def test_takes_a_fire_for_out_after_its_spray_patience_and_goes_for_the_next():
 
 
 def test_heads_for_a_far_fire_and_never_drives_into_a_wall_ahead():
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     assert pol.act(None, belief(Pose2(0, 0, 0), fire=(5.0, 0.0))) == Action.FORWARD
     pol.reset()
     a = pol.act(None, belief(Pose2(0, 0, 0), fire=(5.0, 0.0), wall_ahead=True))
@@ -125,7 +128,7 @@ def test_heads_for_a_far_fire_and_never_drives_into_a_wall_ahead():
 
 def test_blocked_front_turns_one_way_not_back_and_forth():
     """At a wall's end the path bearing flips sides: the escape keeps one turn direction."""
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     b = belief(Pose2(0, 0, 0), fire=(5.0, 0.3), wall_ahead=True)
     acts = [pol.act(None, b) for _ in range(6)]  # the pose does not change: always blocked
     turns = [a for a in acts if a in (Action.TURN_LEFT, Action.TURN_RIGHT)]
@@ -134,7 +137,7 @@ def test_blocked_front_turns_one_way_not_back_and_forth():
 
 def test_pushing_without_moving_leaves_a_felt_obstacle():
     """Forward commands that do not move the robot: the spot ahead becomes an obstacle."""
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     b = belief(Pose2(0, 0, 0), fire=(5.0, 0.0))
     assert pol.act(None, b) == Action.FORWARD
     for _ in range(3):
@@ -157,7 +160,7 @@ def test_exploration_keeps_its_frontier_until_it_is_mapped():
     xs, ys = SPEC.cell_centers()
     free = (np.abs(ys)[:, None] < 0.6) & (np.abs(xs)[None, :] < 3.0)  # ... but a known corridor
     occ[free] = 0
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     b = Belief(occ, np.zeros(SPEC.shape, np.uint8), SPEC, Pose2(0.0, 0.0, 0.0))
     pol.act(None, b)
     first = pol.goal
@@ -187,19 +190,19 @@ def test_explores_floor_the_camera_has_not_looked_at_not_specks():
     heat = np.zeros(SPEC.shape, np.uint8)
     searched = room & (xs[None, :] < 1.0)  # the west part was looked at, the east part was not
     pose = Pose2(0.0, 0.0, math.pi)
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     pol.act(None, Belief(occ, heat, SPEC, pose, searched.copy()))
     assert pol.goal is not None and pol.goal[0] > 1.0, "heads for the unsearched east part"
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     pol.act(None, Belief(occ, heat, SPEC, pose))
     assert pol.goal is None
     speck = room.copy()
     speck[100, 130] = False  # one unsearched cell 3 m east, and the robot's own surroundings
     speck[(np.abs(ys)[:, None] < 0.5) & (np.abs(xs)[None, :] < 0.5)] = False
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     pol.act(None, Belief(occ, heat, SPEC, pose, speck))
     assert pol.goal is None
-    pol = AStarPolicy(AStarConfig(search=False))
+    pol = FrontierBaseline(HeuristicConfig(search_unsearched=False))
     pol.act(None, Belief(occ, heat, SPEC, pose, searched))
     assert pol.goal is None, "search off: LiDAR frontiers only"
 
@@ -207,7 +210,7 @@ def test_explores_floor_the_camera_has_not_looked_at_not_specks():
 def test_aims_at_the_farthest_path_point_in_sight_not_round_a_corner():
     """A zig-zag path in the open: the aim point is far along it (no turn for each zig); round a
     wall's end: the aim stops at the last point the straight line reaches without clipping it."""
-    pol = AStarPolicy()
+    pol = FrontierBaseline()
     b = belief(Pose2(0, 0, 0))
     pol._plan(b, None)  # only to set the planning grid the sight lines are checked on
     zigzag = [(0.1 * i, 0.1 * (i % 2)) for i in range(1, 40)]
@@ -228,7 +231,7 @@ def test_aims_at_the_farthest_path_point_in_sight_not_round_a_corner():
     line = np.linspace([0.0, 0.0], target, 60)
     rc, _ = spec.world_to_cell(line)
     assert not blocked[rc[:, 0], rc[:, 1]][3:].any()
-    assert pol.cfg.sight > 0 and AStarPolicy(AStarConfig(sight=0.0)).cfg.sight == 0.0
+    assert pol.cfg.sight > 0 and FrontierBaseline(HeuristicConfig(sight=0.0)).cfg.sight == 0.0
 
 
 def test_parse_fields_types_each_field_and_names_the_fields_on_a_bad_one():
@@ -236,5 +239,5 @@ def test_parse_fields_types_each_field_and_names_the_fields_on_a_bad_one():
         "sight": 0.0, "spray_patience": 12, "commit": False}  # fmt: skip
     assert parse_fields("") == {}
     for bad in ("nope=1", "sight"):
-        with pytest.raises(ValueError, match="is not FIELD=VALUE of AStarConfig .*spray_patience"):
+        with pytest.raises(ValueError, match="is not FIELD=VALUE of HeuristicConfig .*spray_patience"):
             parse_fields(bad)

@@ -1,0 +1,310 @@
+"""The paper's heuristic baseline: A* on the SLAM occupancy grid toward the hottest detection,
+frontier exploration while there is none (``HeuristicConfig.search = "frontier"``, the default).
+
+On the robot's own belief (occupancy and heat grids, estimated pose — what the DQN sees, before
+cropping), each step:
+
+1. goal: the hottest heat-grid cell over ``heat_threshold``; with none, the nearest frontier (a
+   known-free cell next to unknown space) or, where the belief tracks it, the nearest known-free
+   floor the camera has not looked at (LiDAR maps a room through its doorway long before the
+   camera sees into it): frontier exploration;
+2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
+   radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
+   steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
+3. act: spray when the goal is a fire within reach and ahead (for ``spray_patience`` steps at
+   most: then that fire is taken for out and its leftover heat is no goal); else turn toward the
+   farthest point of the path (within 2.5 m of it) that a straight line reaches through the
+   inflated grid, or drive forward when facing it; after a collision, turn away first.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from ..config import HeuristicConfig, heuristic_preset
+from ..geometry import wrap_angle
+from ..grid import GridSpec, block_any, block_occupancy
+from ..types import Action, Belief
+from .astar import astar
+
+
+class FrontierBaseline:
+    """``act(obs, belief) -> action``; the observation itself is not needed (same inputs, uncropped)."""
+
+    name = "astar"
+
+    def __init__(self, cfg: HeuristicConfig | None = None):
+        self.cfg = cfg or heuristic_preset("default")
+        self.reset()
+
+    def reset(self) -> None:
+        self.path: list[tuple[float, float]] = []
+        self._sight_grid = None
+        self.goal: tuple[float, float] | None = None
+        self.goal_is_fire = False
+        self.age = 0
+        self.last_pose = None
+        self.stuck = 0
+        self.bumps: list[tuple[float, float, int]] = []  # (x, y, expiry step): felt, not mapped
+        self.t = 0
+        self.escape = 0  # turn direction (+1 left, -1 right) while getting the front clear, else 0
+        self.escape_steps = 0
+        self.spray_target: tuple[float, float] | None = None
+        self.spray_steps = 0
+        self.put_out: list[tuple[float, float]] = []  # fires taken for out (``spray_patience``)
+
+    def act(self, obs, belief: Belief) -> int:
+        c, pose = self.cfg, belief.pose
+        fire = self._hottest(belief)
+        if fire is not None:
+            d = math.hypot(fire[0] - pose.x, fire[1] - pose.y)
+            bearing = wrap_angle(math.atan2(fire[1] - pose.y, fire[0] - pose.x) - pose.yaw)
+            if d <= c.spray_reach:
+                if abs(bearing) <= c.spray_cone:
+                    if not self._sprayed_enough(fire):
+                        return int(Action.SPRAY)
+                    return self.act(obs, belief)  # that fire is out: on to the next goal
+                return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+        self.t += 1
+        self._track_stuck(pose)
+        if self.stuck >= 3:  # pushing against something the map has not caught: turn away
+            self.stuck = 0 if self.stuck <= 4 else self.stuck - 2
+            self.path, self._moving = [], False
+            return int(Action.TURN_LEFT)
+        goal_moved = fire is not None and (self.goal is None or math.dist(fire, self.goal) > 0.3)
+        if fire is None and self.goal_is_fire:
+            goal_moved = True  # the fire faded from the belief: explore again
+        self.age += 1
+        if not self.path or goal_moved or self.age >= c.replan_every or self._blocked(belief):
+            self._plan(belief, fire)
+        if fire is not None and d <= c.spray_reach + 0.6:
+            self.path = [fire]  # the last stretch: straight at it
+        return self._follow(pose, belief)
+
+    # ------------------------------------------------------------------ pieces
+    def _hottest(self, b: Belief):
+        heat = b.heat
+        if self.put_out:  # heat left where a fire was put out is not a fire
+            heat = heat.copy()
+            r = max(1, round(self.cfg.spray_forget / b.spec.resolution))
+            for rc in b.spec.world_to_cell(np.array(self.put_out))[0]:
+                cv2.circle(heat, (int(rc[1]), int(rc[0])), r, 0, -1)
+        idx = int(np.argmax(heat))
+        if heat.flat[idx] < self.cfg.heat_threshold:
+            return None
+        rc = np.array(np.unravel_index(idx, heat.shape))
+        return tuple(b.spec.cell_to_world(rc))
+
+    def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
+        """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
+        if self.spray_target is None or math.dist(fire, self.spray_target) > 0.3:
+            self.spray_target, self.spray_steps = fire, 0
+        self.spray_steps += 1
+        if not self.cfg.spray_patience or self.spray_steps <= self.cfg.spray_patience:
+            return False
+        self.put_out.append(self.spray_target)
+        self.spray_target, self.spray_steps = None, 0
+        return True
+
+    def _track_stuck(self, pose) -> None:
+        if (
+            self.last_pose is not None
+            and math.hypot(pose.x - self.last_pose.x, pose.y - self.last_pose.y) < 0.02
+            and self._moving
+        ):
+            self.stuck = min(self.stuck + 2, 6)
+            # remember where it pushed (a corner, a low edge the LiDAR misses) as an obstacle
+            ahead = self.cfg.inflate + 0.1
+            self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
+                               self.t + self.cfg.bump_memory))  # fmt: skip
+        else:
+            self.stuck = max(0, self.stuck - 1)
+        self.last_pose = pose
+
+    _moving = False
+
+    def _block(self, b: Belief) -> int:
+        """k: the coarse planning grid's cells are k x k blocks of ``b.spec``'s."""
+        return max(1, int(round(self.cfg.plan_cell / b.spec.resolution)))
+
+    def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
+        """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
+        c, s = self.cfg, b.spec
+        k = self._block(b)
+        spec = s.coarsened(k)
+        blocked, unknown = block_occupancy(b.occupancy, k, c.free_u8, c.occupied_u8)
+        self.bumps = [bp for bp in self.bumps if bp[2] > self.t]
+        if self.bumps:
+            rc, inside = spec.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
+            blocked[rc[inside, 0], rc[inside, 1]] = True
+        r = int(math.ceil(c.inflate / spec.resolution))
+        disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
+        inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
+        # the robot may stand inside the inflation (closer to a wall than its radius says, from map
+        # noise): free its own cell and the raw-free ring around it so a path out exists
+        (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
+        r0, r1, c0, c1 = max(sr - 1, 0), sr + 2, max(sc - 1, 0), sc + 2
+        inflated[r0:r1, c0:c1] = blocked[r0:r1, c0:c1]
+        return inflated, unknown, spec
+
+    def _plan(self, b: Belief, fire) -> None:
+        self.age = 0
+        blocked, unknown, spec = self.planning_grid(b)
+        (sr, sc), inside = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
+        blocked[sr, sc] = False  # the robot's own cell is free, whatever the inflation says
+        if fire is not None:
+            goal = np.zeros_like(blocked)
+            (gr, gc), _ = spec.world_to_cell(np.array(fire))
+            yy, xx = np.ogrid[: goal.shape[0], : goal.shape[1]]
+            reach = (self.cfg.spray_reach + 0.5) / spec.resolution  # the last stretch is direct
+            goal = ((yy - gr) ** 2 + (xx - gc) ** 2 <= reach**2) & ~blocked
+            target = (gr, gc)
+        else:
+            known_free = ~blocked & ~unknown
+            near_unknown = cv2.dilate(unknown.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(
+                bool
+            )
+            frontier = known_free & near_unknown
+            frontier[max(sr - 2, 0) : sr + 3, max(sc - 2, 0) : sc + 3] = (
+                False  # not where it stands
+            )
+            frontier |= self._unsearched(b, known_free, spec, (sr, sc))
+            goal, target = frontier, None
+            kept = self._committed_goal(b, frontier, spec)
+            if kept is not None:  # the same frontier as before, while it still is one
+                goal = np.zeros_like(frontier)
+                goal[kept] = True
+                target = kept
+        cells = astar(blocked, unknown, (int(sr), int(sc)), goal, target, self.cfg.unknown_cost)
+        self.goal = (
+            fire
+            if fire is not None
+            else (tuple(spec.cell_to_world(np.array(cells[-1]))) if cells else None)
+        )
+        self.goal_is_fire = fire is not None
+        self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
+        self._sight_grid = (blocked, spec)  # what the path was planned around, for ``_in_sight``
+
+    def _unsearched(self, b: Belief, known_free: np.ndarray, spec: GridSpec, robot) -> np.ndarray:
+        """Known-free planning cells the camera has not looked at, specks and the robot's own
+        surroundings left out (all False when the belief does not track searching)."""
+        c = self.cfg
+        if not c.search_unsearched or b.searched is None:
+            return np.zeros_like(known_free)
+        fresh = ~block_any(b.searched, self._block(b)) & known_free
+        r = max(1, int(round(c.search_min / spec.resolution / 2)))
+        disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
+        fresh = cv2.morphologyEx(fresh.astype(np.uint8), cv2.MORPH_OPEN, disk).astype(bool)
+        # not the floor round the robot: a disk cleared in its own window, not a grid-wide mask
+        n, (h, w) = int(c.search_skip / spec.resolution), fresh.shape
+        r0, r1 = max(robot[0] - n, 0), min(robot[0] + n + 1, h)
+        c0, c1 = max(robot[1] - n, 0), min(robot[1] + n + 1, w)
+        yy, xx = np.ogrid[r0:r1, c0:c1]
+        fresh[r0:r1, c0:c1] &= (yy - robot[0]) ** 2 + (xx - robot[1]) ** 2 > (
+            c.search_skip / spec.resolution
+        ) ** 2
+        return fresh
+
+    def _committed_goal(self, b: Belief, frontier: np.ndarray, spec: GridSpec):
+        """The cell of the current exploration goal, if it should be kept (else None)."""
+        if not self.cfg.commit or self.goal is None or self.goal_is_fire:
+            return None
+        if math.hypot(self.goal[0] - b.pose.x, self.goal[1] - b.pose.y) < self.cfg.goal_reached:
+            return None
+        (gr, gc), inside = spec.world_to_cell(np.array(self.goal))
+        if not inside:
+            return None
+        r0, c0 = max(gr - 2, 0), max(gc - 2, 0)
+        near = frontier[r0 : gr + 3, c0 : gc + 3]
+        if not near.any():  # its unknown neighbours got mapped: pick the next frontier
+            return None
+        rr, cc = np.nonzero(near)
+        k = int(np.argmin((rr + r0 - gr) ** 2 + (cc + c0 - gc) ** 2))
+        return int(rr[k] + r0), int(cc[k] + c0)
+
+    def _blocked(self, b: Belief) -> bool:
+        if not self.path:
+            return False
+        pts = np.array(self.path[:4])
+        rc, inside = b.spec.world_to_cell(pts)
+        return bool((b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any())
+
+    def _follow(self, pose, belief: Belief) -> int:
+        c = self.cfg
+        while self.path and math.hypot(self.path[0][0] - pose.x, self.path[0][1] - pose.y) < 0.25:
+            self.path.pop(0)
+        if not self.path:
+            self._moving = False
+            return int(Action.TURN_LEFT)  # nothing to go to: look around
+        target = self._in_sight(pose) if c.sight > 0 else None
+        if target is None:
+            target = self.path[-1]
+            for p in self.path:
+                if math.hypot(p[0] - pose.x, p[1] - pose.y) >= c.lookahead:
+                    target = p
+                    break
+        bearing = wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw)
+        if self.escape and not self._front_blocked(belief):
+            # front clear: one step forward before aiming again
+            self.escape, self.escape_steps = 0, 0
+            self._moving = True
+            return int(Action.FORWARD)
+        if abs(bearing) > c.aim_tol and not self.escape:
+            self._moving = False
+            return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+        if self._front_blocked(belief):  # safety: never drive into what the LiDAR shows ahead
+            # turn one way until the front is clear (alternating sides livelocks at a wall's end)
+            self._moving = False
+            self.path = []
+            if not self.escape:
+                self.escape = 1 if bearing >= 0 else -1
+            self.escape_steps += 1
+            if self.escape_steps > 12:  # half a turn without a way out: try the other side
+                self.escape, self.escape_steps = -self.escape, 0
+            return int(Action.TURN_LEFT if self.escape > 0 else Action.TURN_RIGHT)
+        self.escape, self.escape_steps = 0, 0
+        self._moving = True
+        return int(Action.FORWARD)
+
+    def _in_sight(self, pose):
+        """The farthest point of the path, within ``sight`` metres along it, that a straight line
+        from the robot reaches without crossing a blocked (inflated) planning cell; None if none."""
+        if self._sight_grid is None:
+            return None
+        blocked, spec = self._sight_grid
+        pts = np.array(self.path)
+        along = np.cumsum(np.hypot(*np.diff(np.vstack([[pose.x, pose.y], pts]), axis=0).T))
+        pts = pts[along <= max(self.cfg.sight, along[0])]
+        n = max(2, int(math.ceil(self.cfg.sight / (spec.resolution / 2))))
+        u = np.linspace(0.0, 1.0, n)[None, :, None]
+        start = np.array([pose.x, pose.y])
+        samples = start + u * (pts[:, None, :] - start)  # [points, n, 2] along each sight line
+        rc, inside = spec.world_to_cell(samples.reshape(-1, 2))
+        hit = np.ones(len(rc), dtype=bool)  # off the grid counts as blocked
+        hit[inside] = blocked[rc[inside, 0], rc[inside, 1]]
+        (sr, sc), _ = spec.world_to_cell(start)
+        hit &= (rc[:, 0] != sr) | (rc[:, 1] != sc)  # the robot's own cell never blocks its view
+        clear = np.flatnonzero(~hit.reshape(len(pts), n).any(axis=1))
+        return tuple(pts[clear[-1]]) if len(clear) else None
+
+    def _front_blocked(self, b: Belief, ahead: float = 0.45, half_width: float = 0.27) -> bool:
+        """True if an occupied cell lies in the robot's swept path over the next ``ahead`` metres."""
+        p = b.pose
+        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + ahead, b.spec.resolution / 2),
+                             np.arange(-half_width, half_width + 1e-9, b.spec.resolution / 2))  # fmt: skip
+        c, s = math.cos(p.yaw), math.sin(p.yaw)
+        pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
+        rc, inside = b.spec.world_to_cell(pts)
+        if (b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any():
+            return True
+        for bx, by, _ in self.bumps:  # felt obstacles count too
+            dx, dy = bx - p.x, by - p.y
+            fwd, lat = c * dx + s * dy, -s * dx + c * dy
+            if 0.0 < fwd < 0.26 + ahead and abs(lat) < half_width:
+                return True
+        return False
+
+
