@@ -44,7 +44,7 @@ from fireugv.ablate_report import json_safe
 from fireugv.agent.policy import load_checkpoint
 from fireugv.config import EnvConfig, to_dict
 from fireugv.env import with_options
-from fireugv.evaluate import compare, evaluate, summarize, summarize_per_map
+from fireugv.evaluate import PROTOCOL, compare, evaluate, summarize, summarize_per_map
 from fireugv.report import seed_curves
 from fireugv.runrecord import trained_steps
 
@@ -99,11 +99,18 @@ def run_of(policy: Path) -> Path:
 
 # ---------------------------------------------------------------------- evaluations
 def _sha(path: str) -> str:
-    """A checkpoint's SHA-256; for the built-in A*, its source's (a code change is a new policy)."""
-    if path == "astar":
-        from fireugv.agent import astar
+    """A checkpoint's SHA-256; for a built-in heuristic (``fireugv.evaluate.HEURISTICS``), that of
+    its sources, its preset and the ground-truth belief code (a code change is a new policy)."""
+    from fireugv.evaluate import HEURISTICS, policy_config
 
-        return "astar:" + hashlib.sha256(Path(astar.__file__).read_bytes()).hexdigest()
+    if path in HEURISTICS:
+        from fireugv import failures, oracle
+        from fireugv.agent import astar, frontier_baseline, heuristic, viewpoints
+
+        h = hashlib.sha256(json.dumps(policy_config(path), sort_keys=True).encode())
+        for m in (astar, frontier_baseline, heuristic, viewpoints, oracle, failures):
+            h.update(Path(m.__file__).read_bytes())
+        return f"{path}:" + h.hexdigest()
     if not path.endswith(".pt"):
         return path
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
@@ -127,7 +134,7 @@ def cached_evaluate(
 ) -> tuple[dict, dict]:
     """``evaluate()`` into ``out`` unless it holds one of the same inputs; (results, episodes by policy)."""
     inputs = {"policies": [_sha(p) for p in policies], "maps": maps, "episodes": episodes, "seed": 0,
-              "config": to_dict(cfg)}  # fmt: skip
+              "config": to_dict(cfg), "protocol": PROTOCOL}  # fmt: skip
     inputs = json.loads(json.dumps(inputs))  # as it reads back (tuples as lists)
     f_in, f_res, f_eps = out / "inputs.json", out / "results.json", out / "episodes.json"
     same = (
@@ -237,9 +244,9 @@ def main() -> int:
     out, ev = Path(args.out), Path(args.out) / "main"
     conditions = {"map_default": {}, **{k: v[0] for k, v in ROBUSTNESS.items()}}
 
-    def astar_in(name: str, cfg) -> list[dict]:  # A* in one env, once (its own cached folder)
-        _, by = cached_evaluate(["astar"], args.maps, args.episodes, ev / name, cfg, args.workers)
-        return by["astar"]
+    def astar_in(name: str, cfg, policy: str = "astar") -> list[dict]:  # a heuristic in one env, once
+        _, by = cached_evaluate([policy], args.maps, args.episodes, ev / name, cfg, args.workers)
+        return by[policy]
 
     def astar(name: str, env) -> list[dict]:  # A* in each robustness condition
         return astar_in(f"astar_{name}", with_options(env, **conditions[name]))
@@ -277,6 +284,8 @@ def main() -> int:
     report: dict = {"meta": {"maps": args.maps, "episodes": args.episodes, "seed": 0, "grid": args.grid,
                              "paper": PAPER, "targets": TARGETS}}  # fmt: skip
     astar_eps = astar("map_default", env)
+    paper_eps = astar_in("astar_paper_map_default", env, "astar_paper")
+    oracle_eps = astar_in("oracle_map_default", env, "oracle")
     per_seed, dqn_eps = {}, []
     for seed, (best, steps) in seeds.items():
         _, by = cached_evaluate(
@@ -287,12 +296,17 @@ def main() -> int:
                                                       "tests_vs_astar": compare(by[str(best)], astar_eps)}  # fmt: skip
     report["dqn"] = summarize_per_map(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
     report["astar"] = summarize_per_map(astar_eps)
+    report["astar_paper"] = summarize_per_map(paper_eps)
+    report["oracle"] = summarize_per_map(oracle_eps)
     report["tests"] = {"dqn_vs_astar": compare(dqn_eps, astar_eps)}
     lines = [f"## Main result ({args.maps})", "", HEAD,
              row(f"DQN+PER, {len(seeds)} seed{'s' * (len(seeds) > 1)} pooled", report["dqn"])]  # fmt: skip
     for seed, r in per_seed.items():
         lines.append(row(f"DQN+PER seed {seed} ({r['steps']:,} steps)", r))
-    lines += [row("A* baseline", report["astar"]), paper_row("paper: DQN+PER", PAPER["dqn"]),
+    lines += [row("A* viewpoint searcher (`astar`)", report["astar"]),
+              row("A* paper baseline: frontier search (`astar_paper`)", report["astar_paper"]),
+              row("oracle: true map, fires and pose (the ceiling)", report["oracle"]),
+              paper_row("paper: DQN+PER", PAPER["dqn"]),
               paper_row("paper: heuristic baseline", PAPER["astar"]), "",
               f"DQN (pooled) vs A*: {tests_line(report['tests']['dqn_vs_astar'])}.", ""]  # fmt: skip
     for seed, r in per_seed.items():

@@ -2,14 +2,13 @@
 
     python experiments/searcher.py [--val-episodes 30] [--test-episodes 50] [--out results/searcher]
 
-1. ``val``: ``astar`` (the paper's frontier baseline, the default) and ``astar_viewpoint`` (camera
-   viewpoints) on maps/val, with the failure stages of their misses side by side: what to build next
-   is chosen here, never on maps/test.
-2. ``fires_val``: both with the true fires painted into their heat belief (``astar_fires``,
-   ``viewpoint_fires``) and the ``oracle`` on maps/val: search taken out, what approach, doors,
-   carts and spraying still lose.
-3. ``test``: ``astar`` and ``astar_viewpoint`` on maps/test (seeds 0..N-1), clear air, the maps'
-   doors and carts; and the ``oracle`` on the same episodes for each one's fraction of the ceiling.
+1. ``val``: ``astar`` (the camera-viewpoint searcher, the default) and ``astar_paper`` (the paper's
+   frontier baseline) on maps/val, with the failure stages of their misses side by side: what to
+   build next is chosen here, never on maps/test.
+2. ``fires_val``: the searcher with the true fires painted into its heat belief (``astar_fires``)
+   and the ``oracle`` on maps/val: search taken out, what approach, doors, carts and spraying lose.
+3. ``test``: ``astar`` and ``astar_paper`` on maps/test (seeds 0..N-1), clear air, the maps' doors
+   and carts; and the ``oracle`` on the same episodes for each one's fraction of the ceiling.
 
 Each evaluation is ``fireugv evaluate``'s folder under ``--out``; ``--out/README.md`` holds the tables.
 """
@@ -31,9 +30,9 @@ def run(val_episodes: int = 30, test_episodes: int = 50, out: str = "results/sea
     cfg = EnvConfig(max_steps=max_steps)
     out = Path(out)
     runs = {
-        "val": (["astar", "astar_viewpoint"], "maps/val", val_episodes),
-        "fires_val": (["astar_fires", "viewpoint_fires", "oracle"], "maps/val", val_episodes),
-        "test": (["astar", "astar_viewpoint", "oracle"], "maps/test", test_episodes),
+        "val": (["astar", "astar_paper"], "maps/val", val_episodes),
+        "fires_val": (["astar_fires", "oracle"], "maps/val", val_episodes),
+        "test": (["astar", "astar_paper", "oracle"], "maps/test", test_episodes),
     }
     report = {}
     for name, (policies, maps, n) in runs.items():

@@ -228,10 +228,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--policy", required=True,
-        help="astar (the paper's frontier baseline), astar_viewpoint (camera-viewpoint search), "
-             "random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a labelled "
-             "ground-truth variant: astar_fires / viewpoint_fires (the true fires in the heat "
-             "belief) or oracle (true building, fires and pose: the task's ceiling)",
+        help="astar (the camera-viewpoint searcher), astar_paper (the paper's frontier "
+             "baseline), random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a "
+             "labelled ground-truth variant: astar_fires (the true fires in its heat belief) or "
+             "oracle (true building, fires and pose: the task's ceiling)",
     )  # fmt: skip
     p.add_argument(
         "--vs", help="a second policy on the same episodes (adds the t-test and chi-square tests)"
@@ -317,10 +317,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "bench", help="run a benchmark from benchmarks/ (e.g. `fireugv bench world --json x.json`)"
     )
-    p.add_argument("name", choices=["world", "slam", "fusion", "env", "agent"],
+    p.add_argument("name", choices=["world", "slam", "fusion", "env", "agent", "searcher"],
                    help="benchmarks/bench_NAME.py: world (sim and sensor timings), slam, fusion "
                    "(detection quality), env (env steps/s per variant and per-stage profile), agent "
-                   "(replay, learner options, training steps/s, SB3 side by side)")  # fmt: skip
+                   "(replay, learner options, training steps/s, SB3 side by side), searcher (each "
+                   "heuristic policy's cost per step beside the env's)")  # fmt: skip
     p.add_argument("rest", nargs=argparse.REMAINDER, help="arguments for the benchmark")
     p.set_defaults(fn=cmd_bench)
     return ap

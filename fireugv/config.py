@@ -618,14 +618,13 @@ class HeuristicConfig:
     """The heuristic searcher (``fireugv.agent.heuristic``): plan on the SLAM occupancy grid toward
     the nearest fire in the heat belief, search with camera viewpoints while none is, spray in reach.
 
-    ``search`` picks the variant: ``frontier`` (the paper's baseline: frontier exploration, the
-    default) or ``viewpoint`` (camera-viewpoint search; ``heuristic_preset("viewpoint")``)."""
+    ``search`` picks the variant: ``viewpoint`` (camera-viewpoint search, the default) or ``frontier``
+    (the paper's baseline: frontier exploration; ``heuristic_preset("paper")``)."""
 
-    search: str = "frontier"
-    """``frontier``: the nearest frontier or unsearched floor cell (the paper's baseline, and the
-    default: 83 % / 67 % on 12 maps/val episodes against the viewpoint searcher's 33-50 %,
-    ``results/searcher/``); ``viewpoint``: goals are camera poses that see unsearched floor,
-    scored by gain over time to reach (``fireugv.agent.heuristic``)"""
+    search: str = "viewpoint"
+    """``viewpoint``: goals are camera poses that see unsearched floor, scored by gain over time to
+    reach (``fireugv.agent.heuristic``); ``frontier``: the nearest frontier or unsearched floor cell
+    (the paper's baseline, ``heuristic_preset("paper")``)"""
     plan_cell: float = 0.1
     """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
     inflate: float = 0.25
@@ -643,13 +642,15 @@ class HeuristicConfig:
     centre: the robot's edge then within 0.5 m of the fire (navigation success), the nozzle in reach"""
     spray_cone: float = math.radians(30)
     """[rad] spray only when the fire is within this bearing (else turn toward it)"""
-    spray_aim: float = math.radians(30)
+    spray_aim: float = math.radians(15)
     """[rad] viewpoint searcher: while spraying, turn back toward the fire's centre once it is off
-    by more than this (the cone is 30 deg each side: the fire is kept in it until it is out)"""
-    spray_patience: int = 24
+    by more than this (the cone is 30 deg each side of the nozzle, 0.25 m ahead of the centre this
+    bearing is measured from: the fire is kept in it until it is out)"""
+    spray_patience: int = 40
     """[steps] after this many SPRAY steps at one fire, take it for out (0 = never): its heat can
-    outlast it where the camera cannot look at those cells again. 24 steps is 6 s of spray, twice
-    what a fire at full intensity takes under full exposure"""
+    outlast it where the camera cannot look at those cells again. A fire at full intensity takes
+    about 14 steps under full exposure; a fire put out fades from the heat grid within a few frames,
+    which ends the spraying before this (the paper preset: 24)"""
     spray_forget: float = 0.6
     """[m] heat within this of a fire taken for out is no goal for the rest of the episode"""
     aim_tol: float = math.radians(25)
@@ -690,11 +691,14 @@ class HeuristicConfig:
     view_unknown: bool = True
     """unknown cells in view count as gain too (the LiDAR has not reached them: a corridor going on
     past its range, a room behind a doorway), beside known-free floor the camera has not looked at"""
+    view_unknown_weight: float = 1.0
+    """[-] what an unknown m^2 in view is worth against a m^2 of known floor still to search"""
     view_min_gain: float = 0.6
     """[m^2] a viewpoint that reveals less unsearched floor than this is no goal"""
-    view_time0: float = 2.0
+    view_time0: float = 0.5
     """[s] score = gain / (time to reach and turn + this): the constant keeps a viewpoint next to
-    the robot from winning on a speck"""
+    the robot from winning on a speck (0.5 s against 2 s: 16 of 20 maps/train episodes reached a
+    fire against 11, 12 put out against 9; maps/val 30 episodes: 16 / 13 against 15 / 12)"""
     speed: float = 0.8
     """[m/s] forward speed in the viewpoint's time to reach (the robot's ``max_speed``)"""
     turn_rate: float = 1.2
@@ -719,14 +723,13 @@ class HeuristicConfig:
 
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
-    "viewpoint": {"search": "viewpoint", "spray_patience": 40, "spray_aim": math.radians(15)},
-    "oracle": {"search": "viewpoint", "spray_patience": 40, "spray_aim": math.radians(15)},
+    "paper": {"search": "frontier", "spray_patience": 24},
+    "oracle": {},
 }
-"""named ``HeuristicConfig`` overrides. ``default`` is the paper's baseline (A* toward the hottest
-detection, frontier exploration, threshold detection and spray); ``viewpoint`` the camera-viewpoint
-searcher; ``oracle`` the searcher on the ground-truth belief (``fireugv.oracle``): its planner
-goes through door leaves and carts it knows will clear (``Belief.passable``), and waits
-``door_wait`` steps at one before it plans elsewhere"""
+"""named ``HeuristicConfig`` overrides. ``default`` is the viewpoint searcher; ``paper`` the paper's
+baseline (A* toward the hottest detection, frontier exploration, threshold detection and spray);
+``oracle`` the searcher's settings on the ground-truth belief (``fireugv.oracle``), whose planner
+goes through door leaves and carts it knows will clear (``Belief.passable``)"""
 
 
 def heuristic_preset(name: str) -> HeuristicConfig:

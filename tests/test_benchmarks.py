@@ -138,3 +138,14 @@ def test_bench_agent_sb3_side(tmp_path):
                                    "maps": str(ROOT / "maps" / "val"), "map": "cross_a", "seed": 1,
                                    "max_steps": 3})  # fmt: skip
     assert ep["steps"] == 3 and not ep["ext_success"]
+
+
+def test_bench_searcher_runs_small(tmp_path):
+    import bench_searcher
+
+    res = bench_searcher.run(maps=str(ROOT / "maps" / "val" / "z_corridor_a.yaml"), episodes=1, steps=6)
+    for p in bench_searcher.POLICIES:
+        r = res["policies"][p]
+        assert r["steps"] == 6 and r["act_ms_p99"] >= r["act_ms_median"] >= 0.0
+    assert res["policies"]["astar_paper"]["speed_vs_astar_paper"] == 1.0
+    assert "| astar_paper | 6 |" in bench_searcher.table(res)

@@ -329,3 +329,24 @@ def test_a_stored_evaluation_matches_only_inputs_that_behave_the_same():
     assert not same(stored, {**now, "policies": ["b"]}, default)
     assert not same({**stored, "config": {"obs": {"crop": "linear", "gone": 1}}}, now, default)
     assert not same(stored, {**now, "config": {"obs": {"crop": "linear", "new": 0}}}, default)
+
+
+def test_task_ceiling_and_searcher_experiments_run_small(tmp_path):
+    sys.path.insert(0, str(ROOT / "experiments"))
+    import searcher
+    import task_ceiling
+
+    maps = str(ROOT / "maps" / "val")
+    rep = task_ceiling.run(sets=(maps,), episodes=(3,), out=tmp_path / "ceiling", workers=1,
+                           max_steps=40, progress=False)  # fmt: skip
+    val = rep["val"]
+    assert val["episodes"] == 3 and set(val["per_map"]) == {"cross_a", "twin_halls_a", "z_corridor_a"}
+    assert val["path_m_median"] > 2.0, "spawns are at least min_spawn_distance from every fire"
+    assert val["misses"] == 3 - round(3 * val["ext_success"])
+    assert "| val / cross_a | 1 |" in (tmp_path / "ceiling" / "README.md").read_text()
+    # a miss whose least steps exceed a short limit is no fault of the oracle's
+    assert val["unavoidable_misses"] >= 1
+    rep = searcher.run(val_episodes=1, test_episodes=1, out=tmp_path / "s", workers=1, max_steps=5,
+                       progress=False)  # fmt: skip
+    assert set(rep) == {"val", "fires_val", "test"} and "oracle" in rep["test"]
+    assert "## val: maps/val, 1 episodes" in (tmp_path / "s" / "README.md").read_text()

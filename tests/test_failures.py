@@ -4,8 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from fireugv.failures import (NOT_DETECTED, NOT_IN_VIEW, NOT_PUT_OUT, NOT_REACHED, OUT_OF_TIME,
-                              EpisodeWitness, counts)  # fmt: skip
+from fireugv.failures import (
+    NOT_DETECTED,
+    NOT_IN_VIEW,
+    NOT_PUT_OUT,
+    NOT_REACHED,
+    OUT_OF_TIME,
+    EpisodeWitness,  # fmt: skip
+    counts,
+)
 from fireugv.geometry import Pose2
 from fireugv.grid import GridSpec
 from fireugv.oracle import paint_fires

@@ -123,7 +123,7 @@ def corridor_with_door(closed: bool) -> Belief:
 def test_a_closed_door_seen_open_before_is_waited_at_then_retried_after_its_timeout():
     cfg = HeuristicConfig(search="viewpoint", door_wait=5, door_retry=30)
     pol = HeuristicPolicy(cfg)
-    for _ in range(4):  # the door stands open: its cells are seen free
+    for _ in range(8):  # the door stands open: its cells are seen free
         pol.act(None, corridor_with_door(False))
     closed = corridor_with_door(True)
     pol.t += 1
@@ -176,9 +176,9 @@ def test_spraying_gives_up_after_its_patience_and_forgets_that_fire():
 
 
 def test_presets_and_factory():
-    assert preset("default").search == "frontier" and preset("viewpoint").search == "viewpoint"
-    assert type(make_heuristic()).__name__ == "FrontierBaseline"
-    assert isinstance(make_heuristic(preset("viewpoint")), HeuristicPolicy)
+    assert preset("default").search == "viewpoint" and preset("paper").search == "frontier"
+    assert type(make_heuristic(preset("paper"))).__name__ == "FrontierBaseline"
+    assert isinstance(make_heuristic(), HeuristicPolicy)
     with pytest.raises(ConfigError, match="heuristic preset 'nope'"):
         heuristic_preset("nope")
     with pytest.raises(ValueError, match="heuristic.search"):

@@ -247,13 +247,13 @@ def test_demonstrations_are_the_a_star_baselines_actions(tiny):
     """ExpertDemos: the A* action for the observation just returned, in a demonstration episode only."""
     import gymnasium as gym
 
-    from fireugv.agent.frontier_baseline import FrontierBaseline
     from fireugv.agent.demo import ExpertDemos
+    from fireugv.agent.heuristic import make_heuristic
 
     cfg = tiny_config(tiny).env
     demo = ExpertDemos(gym.make("FireUGV-v0", maps=tiny, config=cfg), fraction=1.0)
     plain = gym.make("FireUGV-v0", maps=tiny, config=cfg)
-    expert = FrontierBaseline()
+    expert = make_heuristic()  # the default heuristic is the demonstrator
     obs, info = demo.reset(seed=3)
     obs2, _ = plain.reset(seed=3)
     expert.reset()
@@ -287,9 +287,9 @@ def test_a_run_with_demonstrations_stores_the_experts_driving(tiny, tmp_path):
     # the first episode (seed 0) as the A* baseline drives it on its own
     import gymnasium as gym
 
-    from fireugv.agent.frontier_baseline import FrontierBaseline
+    from fireugv.agent.heuristic import make_heuristic
 
-    env, expert, own = gym.make("FireUGV-v0", maps=tiny, config=cfg.env), FrontierBaseline(), []
+    env, expert, own = gym.make("FireUGV-v0", maps=tiny, config=cfg.env), make_heuristic(), []
     obs, _ = env.reset(seed=0)
     expert.reset()
     for _ in range(cfg.env.max_steps):

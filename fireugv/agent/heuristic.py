@@ -38,13 +38,14 @@ import numpy as np
 
 from ..config import HeuristicConfig, heuristic_preset
 from ..geometry import wrap_angle
-from ..grid import GridSpec, block_any, block_occupancy
+from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import distance_field, path_to
 from .viewpoints import Viewpoint, best_viewpoint, view_gain, visible_cells
 
 MAX_CANDIDATES = 400  # viewpoints scored per search: the nearest by path
 FACE_TOL = math.radians(15)  # [rad] a viewpoint's heading is faced within this
+SURE_FREE_U8, SURE_STEPS = 40, 6  # a cell seen at most this occupied this many steps was free
 MARGIN = 3.0  # [m] the planning window: the known part of the map and this much around it
 
 
@@ -134,10 +135,10 @@ class PlanGrid:
 class HeuristicPolicy:
     """``act(obs, belief) -> action`` (the module docstring); the observation itself is not needed."""
 
-    name = "astar_viewpoint"
+    name = "astar"
 
     def __init__(self, cfg: HeuristicConfig | None = None):
-        self.cfg = cfg or heuristic_preset("viewpoint")
+        self.cfg = cfg or HeuristicConfig()
         self.reset()
 
     def reset(self) -> None:
@@ -280,7 +281,8 @@ class HeuristicPolicy:
 
     def _approach(self, b: Belief, centre: tuple[float, float]) -> int:
         """Plan to the cells from which the target fire is in reach, and drive."""
-        self.goal = None
+        if self.goal is not None and self.goal.gain > 0.0:
+            self.goal = None  # a search goal; a patrol goal (no way to the fire yet) is kept
         self.age += 1
         if not self.path or self.age >= self.cfg.replan_every or self._path_blocked(b):
             g = self._plan_grid(b)
@@ -298,16 +300,19 @@ class HeuristicPolicy:
             dist = np.where(goal, field, np.inf)
             k = int(np.argmin(dist))
             self.age = 0
-            if not np.isfinite(dist.flat[k]):  # no way into reach known (a door closed since the
-                # start, a gap in the map): as near as the known map goes, to see it open
-                xs, ys = g.spec.cell_centers()
-                straight = np.hypot(xs[None, :] - centre[0], ys[:, None] - centre[1])
-                dist = np.where(np.isfinite(field), straight + 0.1 * field, np.inf)
-                k = int(np.argmin(dist))
-            self.path = g.path(np.unravel_index(k, dist.shape)) if np.isfinite(dist.flat[k]) else []
-            if not self.path:  # as near as it gets: wait for the map to open (a door, a cart)
-                self._moving = False
-                return int(Action.IDLE)
+            if not np.isfinite(dist.flat[k]):  # no way into reach known (a door shut whenever the
+                # LiDAR looked, a gap in the map): go round the places it has not been lately, where
+                # a door it passed shut may be seen open
+                self.goal = self.goal if self.goal is not None and self.goal.gain == 0.0 else None
+                if self.goal is None or math.hypot(self.goal.x - b.pose.x, self.goal.y - b.pose.y) < 0.5:
+                    self.goal = self._patrol(g, field, b.pose)
+                if self.goal is None:
+                    self._moving = False
+                    return int(Action.IDLE)
+                (gr, gc), _ = g.cell((self.goal.x, self.goal.y))
+                self.path = g.path((gr, gc))
+                return self._follow(b)
+            self.path = g.path(np.unravel_index(k, dist.shape))
         p = b.pose
         if math.hypot(centre[0] - p.x, centre[1] - p.y) <= self.cfg.spray_reach + 0.8 and self._clear_shot(
             b, np.array([[p.x, p.y]]), centre
@@ -471,7 +476,8 @@ class HeuristicPolicy:
         c = self.cfg
         cells = self._candidates(g, dist, within=target)
         points = g.spec.cell_to_world(cells)
-        gain = view_gain(g.occluder, target, g.spec, points, c.view_range, c.view_fov, c.view_rays)
+        gain = view_gain(g.occluder, self._worth(g, target), g.spec, points, c.view_range, c.view_fov,
+                         c.view_rays)  # fmt: skip
         path_m = dist[cells[:, 0], cells[:, 1]]
         arrival = np.arctan2(points[:, 1] - pose.y, points[:, 0] - pose.x)
         arrival[0] = pose.yaw
@@ -487,6 +493,13 @@ class HeuristicPolicy:
         return Viewpoint(
             float(x), float(y), float(wrap_angle(heading)), float(gain[k, j]), float(scores[k, j])
         )
+
+    def _worth(self, g: PlanGrid, target: np.ndarray) -> np.ndarray:
+        """(h, w) float32 worth per m^2 of seeing each target cell: ``view_unknown_weight`` for
+        unknown ones (they may hide more floor than they are), 1 for known floor still to search."""
+        w = target.astype(np.float32)
+        w[target & g.unknown] = self.cfg.view_unknown_weight
+        return w
 
     def _keep_goal(self, g: PlanGrid, target, dist, pose, best: Viewpoint | None) -> bool:
         """Whether the committed viewpoint stays: reachable, and its score now at least
@@ -505,7 +518,7 @@ class HeuristicPolicy:
             int(round(wrap_angle(goal.heading) % (2 * math.pi) / (2 * math.pi / c.view_rays)))
             % c.view_rays
         )
-        gain = view_gain(g.occluder, target, g.spec, np.array([[goal.x, goal.y]]), c.view_range,
+        gain = view_gain(g.occluder, self._worth(g, target), g.spec, np.array([[goal.x, goal.y]]), c.view_range,
                          c.view_fov, c.view_rays)[0, j]  # fmt: skip
         if gain < c.view_min_gain:
             return False
@@ -532,8 +545,10 @@ class HeuristicPolicy:
         free_now = ~blocked & ~unknown
         if self.ever_free is None or self.ever_free.shape != free_now.shape:
             self.ever_free = np.zeros(free_now.shape, np.uint8)
-        np.minimum(self.ever_free + free_now, 3, out=self.ever_free, where=free_now)
-        transient = blocked & (self.ever_free >= 3)
+        # surely free (not just a ray grazing a wall seen for the first time), several steps running
+        sure = block_all(b.occupancy <= SURE_FREE_U8, k)
+        np.minimum(self.ever_free + sure, SURE_STEPS, out=self.ever_free, where=sure)
+        transient = blocked & (self.ever_free >= SURE_STEPS)
         if b.passable is not None:
             transient |= blocked & block_any(b.passable, k)
         if self.held_until is None or self.held_until.shape != free_now.shape:
@@ -576,7 +591,10 @@ class HeuristicPolicy:
         cost = np.where(unk, c.unknown_cost, 1.0)
         cost = np.where(soft, c.transient_cost, cost)
         cost[hard] = np.inf
-        self._grid = PlanGrid(spec, hard, cost, unk, soft, blocked[win], ~hard & ~unk & ~soft,
+        # what a view stops at: walls grown by a cell, so that no ray slips diagonally through a
+        # one-cell wall of the LiDAR map (rays step a cell at a time)
+        occluder = cv2.dilate(blocked[win].view(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+        self._grid = PlanGrid(spec, hard, cost, unk, soft, occluder, ~hard & ~unk & ~soft,
                               (int(lr), int(lc)), (r0, r1, c0, c1), trans)  # fmt: skip
         self._grid_t = self.t
         return self._grid

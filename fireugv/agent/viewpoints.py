@@ -52,7 +52,8 @@ def view_gain(occluder: np.ndarray, target: np.ndarray, spec: GridSpec, points: 
     Parameters
     ----------
     occluder : (H, W) bool over ``spec``, cells the view stops at (walls).
-    target : (H, W) bool over ``spec``, cells worth seeing (floor still to search).
+    target : (H, W) bool over ``spec``, cells worth seeing (floor still to search), or float32:
+        what seeing each cell is worth per m^2.
     points : (k, 2) [m] camera positions in ``spec``'s frame.
     max_range : [m] farthest floor counted.
     fov : [rad] horizontal field of view.
@@ -62,7 +63,8 @@ def view_gain(occluder: np.ndarray, target: np.ndarray, spec: GridSpec, points: 
         return np.zeros((0, n_rays))
     flat, open_, t, pad = _cast(occluder, spec, points, max_range, n_rays)
     dtheta = 2.0 * math.pi / n_rays
-    hit = open_ & _pad(target, pad, False).reshape(-1)[flat] & (t >= MIN_RANGE)[None, None, :]
+    weight = _pad(np.asarray(target, dtype=np.float32), pad, 0.0).reshape(-1)[flat]
+    hit = np.where(open_ & (t >= MIN_RANGE)[None, None, :], weight, 0.0)
     per_ray = (hit * (t * dtheta * spec.resolution)[None, None, :]).sum(axis=2)  # (k, n_rays) [m^2]
     half = max(1, int(round(fov / 2.0 / dtheta)))
     padded = np.concatenate([per_ray[:, -half:], per_ray, per_ray[:, : half + 1]], axis=1)
@@ -99,9 +101,9 @@ def _cast(occluder, spec: GridSpec, points: np.ndarray, max_range: float, n_rays
     return flat, ~np.maximum.accumulate(padded.reshape(-1)[flat], axis=2), t, pad
 
 
-def _pad(grid: np.ndarray, pad: int, value: bool) -> np.ndarray:
+def _pad(grid: np.ndarray, pad: int, value) -> np.ndarray:
     h, w = grid.shape
-    out = np.full((h + 2 * pad, w + 2 * pad), value, bool)
+    out = np.full((h + 2 * pad, w + 2 * pad), value, grid.dtype)
     out[pad : pad + h, pad : pad + w] = grid
     return out
 
