@@ -107,8 +107,10 @@ def _sha(path: str) -> str:
         from fireugv import failures, oracle
         from fireugv.agent import astar, frontier_baseline, heuristic, viewpoints
 
-        h = hashlib.sha256(json.dumps(policy_config(path), sort_keys=True).encode())
-        for m in (astar, frontier_baseline, heuristic, viewpoints, oracle, failures):
+        cfg = policy_config(path)
+        h = hashlib.sha256(json.dumps(cfg, sort_keys=True).encode())
+        used = (frontier_baseline,) if cfg["search"] == "frontier" else (heuristic, viewpoints, oracle)
+        for m in (astar, failures, *used):  # the code the policy runs, and its failure stages
             h.update(Path(m.__file__).read_bytes())
         return f"{path}:" + h.hexdigest()
     if not path.endswith(".pt"):

@@ -662,7 +662,7 @@ class HeuristicConfig:
     through the inflated planning grid (0 = the fixed look-ahead point)"""
     replan_every: int = 4
     """[steps] replan at least this often"""
-    search_every: int = 8
+    search_every: int = 10
     """[steps] viewpoint search: score the viewpoints again this often (the path in between)"""
     bump_memory: int = 80
     """[steps] a spot where the robot pushed without moving stays an obstacle this long"""
@@ -684,8 +684,8 @@ class HeuristicConfig:
     view_fov: float = math.radians(80)
     """[rad] horizontal field of view a viewpoint's gain is counted over (the 64 x 48 camera's is
     86 deg at its 70 deg vertical field of view; a little less keeps its edges out)"""
-    view_rays: int = 72
-    """[-] rays of a viewpoint's ray cast round the full circle"""
+    view_rays: int = 48
+    """[-] rays of a viewpoint's ray cast round the full circle (7.5 deg apart)"""
     view_spacing: float = 0.4
     """[m] candidate viewpoints: known-free cells on a lattice of this spacing"""
     view_unknown: bool = True

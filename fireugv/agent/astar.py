@@ -9,6 +9,7 @@ viewpoint searcher scores.
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 
@@ -39,22 +40,30 @@ def distance_field(cost: np.ndarray, start: tuple[int, int]) -> tuple[np.ndarray
     h, w = cost.shape
     cost = cost.astype(np.float64, copy=True)
     cost[start] = min(cost[start], 1.0)
-    idx = np.arange(h * w).reshape(h, w)
-    rows, cols, data = [], [], []
-    for dr, dc, length in MOVES:
-        r0, r1 = 0, h - dr
-        c0, c1 = max(0, -dc), w - max(0, dc)
-        a, b = cost[r0:r1, c0:c1], cost[r0 + dr : r1 + dr, c0 + dc : c1 + dc]
-        ok = np.isfinite(a) & np.isfinite(b)
-        rows.append(idx[r0:r1, c0:c1][ok])
-        cols.append(idx[r0 + dr : r1 + dr, c0 + dc : c1 + dc][ok])
-        data.append(length * 0.5 * (a[ok] + b[ok]))
-    graph = csr_matrix(
-        (np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))), shape=(h * w, h * w)
-    )
+    indices, indptr, order, (a, b), length = _grid_graph(h, w)
+    flat = cost.reshape(-1)
+    data = (length * 0.5 * (flat[a] + flat[b]))[order]  # inf into or out of a blocked cell
+    graph = csr_matrix((data, indices, indptr), shape=(h * w, h * w))
     dist, pred = dijkstra(graph, directed=False, indices=start[0] * w + start[1],
                           return_predecessors=True)  # fmt: skip
     return dist.reshape(h, w), pred.reshape(h, w)
+
+
+@functools.lru_cache(maxsize=16)
+def _grid_graph(h: int, w: int):
+    """The 8-connected grid's edges (one per pair) as CSR structure: (indices, indptr, order of the
+    edges in it, (from, to) flat cells of each edge, each edge's length [cells]); the weights change
+    per call, the structure only with the grid's shape."""
+    idx = np.arange(h * w).reshape(h, w)
+    src, dst, length = [], [], []
+    for dr, dc, step in MOVES:
+        r1, c0, c1 = h - dr, max(0, -dc), w - max(0, dc)
+        src.append(idx[0:r1, c0:c1].reshape(-1))
+        dst.append(idx[dr : r1 + dr, c0 + dc : c1 + dc].reshape(-1))
+        length.append(np.full(src[-1].shape, step))
+    a, b = np.concatenate(src), np.concatenate(dst)
+    edge = csr_matrix((np.arange(1, len(a) + 1, dtype=np.float64), (a, b)), shape=(h * w, h * w))
+    return edge.indices, edge.indptr, edge.data.astype(np.int64) - 1, (a, b), np.concatenate(length)
 
 
 def path_to(

@@ -43,9 +43,10 @@ from ..types import Action, Belief
 from .astar import distance_field, path_to
 from .viewpoints import Viewpoint, best_viewpoint, view_gain, visible_cells
 
-MAX_CANDIDATES = 400  # viewpoints scored per search: the nearest by path
+MAX_CANDIDATES = 200  # viewpoints scored per search: the nearest by path
 FACE_TOL = math.radians(15)  # [rad] a viewpoint's heading is faced within this
 SURE_FREE_U8, SURE_STEPS = 40, 6  # a cell seen at most this occupied this many steps was free
+WINDOW_STEP = 32  # [cells] the planning window's sides are multiples of this
 MARGIN = 3.0  # [m] the planning window: the known part of the map and this much around it
 
 
@@ -557,8 +558,8 @@ class HeuristicPolicy:
         if c.transient_cost <= 0:  # off: what is blocked now is blocked
             transient[:] = False
         # the window: the known map and a margin (unknown far away is never planned through)
-        known = ~unknown
-        rows, cols = np.nonzero(known)
+        x, y, w, h = cv2.boundingRect((~unknown).view(np.uint8))  # the known cells' bounding box
+        rows, cols = (np.array([y, y + h - 1]), np.array([x, x + w - 1])) if w else (np.zeros(0, int),) * 2
         extra = [p for p in include if len(p)]
         if extra:
             rc, _ = full.world_to_cell(np.vstack(extra))
@@ -569,6 +570,10 @@ class HeuristicPolicy:
         r1 = min(max(rows.max(), sr) + m + 1, full.height) if len(rows) else sr + m + 1
         c0 = max(min(cols.min(), sc) - m, 0) if len(cols) else max(sc - m, 0)
         c1 = min(max(cols.max(), sc) + m + 1, full.width) if len(cols) else sc + m + 1
+        # sides rounded up to whole blocks of cells: the window's shape (and its cached graph,
+        # ``astar.distance_field``) changes only every few metres of new map
+        r1 = min(r0 + -(-(r1 - r0) // WINDOW_STEP) * WINDOW_STEP, full.height)
+        c1 = min(c0 + -(-(c1 - c0) // WINDOW_STEP) * WINDOW_STEP, full.width)
         win = (slice(r0, r1), slice(c0, c1))
         spec = GridSpec(full.origin_x + c0 * full.resolution, full.origin_y + r0 * full.resolution,
                         full.resolution, c1 - c0, r1 - r0)  # fmt: skip

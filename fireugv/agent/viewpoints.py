@@ -64,8 +64,9 @@ def view_gain(occluder: np.ndarray, target: np.ndarray, spec: GridSpec, points: 
     flat, open_, t, pad = _cast(occluder, spec, points, max_range, n_rays)
     dtheta = 2.0 * math.pi / n_rays
     weight = _pad(np.asarray(target, dtype=np.float32), pad, 0.0).reshape(-1)[flat]
-    hit = np.where(open_ & (t >= MIN_RANGE)[None, None, :], weight, 0.0)
-    per_ray = (hit * (t * dtheta * spec.resolution)[None, None, :]).sum(axis=2)  # (k, n_rays) [m^2]
+    weight *= open_
+    area = np.where(t >= MIN_RANGE, t * dtheta * spec.resolution, 0.0).astype(np.float32)
+    per_ray = (weight @ area).astype(np.float64)  # (k, n_rays) [m^2]
     half = max(1, int(round(fov / 2.0 / dtheta)))
     padded = np.concatenate([per_ray[:, -half:], per_ray, per_ray[:, : half + 1]], axis=1)
     csum = np.concatenate([np.zeros((len(points), 1)), np.cumsum(padded, axis=1)], axis=1)
