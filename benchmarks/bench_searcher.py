@@ -3,7 +3,7 @@
     python benchmarks/bench_searcher.py [--maps maps/val] [--episodes 3] [--steps 250]
                                         [--json results/bench_searcher.json] [--out results/bench_searcher.md]
 
-Each policy (``astar_paper``: the paper's frontier baseline; ``astar``: the viewpoint searcher;
+Each policy (``astar``: the paper's frontier baseline; ``astar_viewpoint``: the viewpoint searcher;
 ``oracle``: the searcher on the ground-truth belief) drives the same episodes (balanced protocol,
 seeds 0..N-1, ``--steps`` steps each). Per policy: ``act`` [ms] median and 99th percentile, the env
 step [ms] median, and evaluation steps/s (env step, belief and ``act`` together). The ratio of each
@@ -31,7 +31,7 @@ import fireugv  # noqa: E402, F401
 from fireugv.evaluate import belief_source, make_policy  # noqa: E402
 from fireugv.oracle import belief_of  # noqa: E402
 
-POLICIES = ("astar_paper", "astar", "oracle")
+POLICIES = ("astar", "astar_viewpoint", "oracle")
 
 
 def episode(env, name: str, seed: int, index: int, steps: int) -> dict:

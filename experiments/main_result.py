@@ -286,7 +286,7 @@ def main() -> int:
     report: dict = {"meta": {"maps": args.maps, "episodes": args.episodes, "seed": 0, "grid": args.grid,
                              "paper": PAPER, "targets": TARGETS}}  # fmt: skip
     astar_eps = astar("map_default", env)
-    paper_eps = astar_in("astar_paper_map_default", env, "astar_paper")
+    viewpoint_eps = astar_in("astar_viewpoint_map_default", env, "astar_viewpoint")
     oracle_eps = astar_in("oracle_map_default", env, "oracle")
     per_seed, dqn_eps = {}, []
     for seed, (best, steps) in seeds.items():
@@ -298,15 +298,15 @@ def main() -> int:
                                                       "tests_vs_astar": compare(by[str(best)], astar_eps)}  # fmt: skip
     report["dqn"] = summarize_per_map(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
     report["astar"] = summarize_per_map(astar_eps)
-    report["astar_paper"] = summarize_per_map(paper_eps)
+    report["astar_viewpoint"] = summarize_per_map(viewpoint_eps)
     report["oracle"] = summarize_per_map(oracle_eps)
     report["tests"] = {"dqn_vs_astar": compare(dqn_eps, astar_eps)}
     lines = [f"## Main result ({args.maps})", "", HEAD,
              row(f"DQN+PER, {len(seeds)} seed{'s' * (len(seeds) > 1)} pooled", report["dqn"])]  # fmt: skip
     for seed, r in per_seed.items():
         lines.append(row(f"DQN+PER seed {seed} ({r['steps']:,} steps)", r))
-    lines += [row("A* viewpoint searcher (`astar`)", report["astar"]),
-              row("A* paper baseline: frontier search (`astar_paper`)", report["astar_paper"]),
+    lines += [row("A* baseline: frontier search (`astar`)", report["astar"]),
+              row("viewpoint searcher (`astar_viewpoint`)", report["astar_viewpoint"]),
               row("oracle: true map, fires and pose (the ceiling)", report["oracle"]),
               paper_row("paper: DQN+PER", PAPER["dqn"]),
               paper_row("paper: heuristic baseline", PAPER["astar"]), "",

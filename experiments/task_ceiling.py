@@ -60,15 +60,21 @@ def path_lengths(maps: str, episodes: int, cfg: EnvConfig) -> list[dict]:
         env.reset(seed=i, options={"map": names[i % len(names)]})
         w, truth = u.world, u.truth
         if w.spec.name not in fields:
-            fields[w.spec.name] = GeodesicDistance(w.static_occupancy(), w.spec.grid, cfg.sim.robot.radius)
+            fields[w.spec.name] = GeodesicDistance(
+                w.static_occupancy(), w.spec.grid, cfg.sim.robot.radius
+            )
         g = fields[w.spec.name]
         f = truth.fires
         g.reset(f.position)
         p = truth.robot_pose
         d = np.array([g.distance(p.x, p.y, x, y) for x, y in f.position]) - f.radius
-        reach = np.maximum(d - cfg.sim.robot.radius - 0.5, 0.0)  # the nearest fire within spray reach
+        reach = np.maximum(
+            d - cfg.sim.robot.radius - 0.5, 0.0
+        )  # the nearest fire within spray reach
         steps = reach.min() / speed + sum(least_steps(cfg, v) for v in f.intensity)
-        out.append({"seed": i, "map": w.spec.name, "path_m": float(d.min()), "least_steps": float(steps)})
+        out.append(
+            {"seed": i, "map": w.spec.name, "path_m": float(d.min()), "least_steps": float(steps)}
+        )
     env.close()
     return out
 
@@ -108,7 +114,9 @@ def run(sets=("train", "val", "test"), episodes=(50, 30, 50), out="results/task_
         paths = path_lengths(maps, n, cfg)
         entry = summary(eps, paths, max_steps) | {"maps": maps, "oracle": res["oracle"]["failures"]}
         entry["per_map"] = {
-            m: summary([e for e in eps if e["map"] == m], [p for p in paths if p["map"] == m], max_steps)
+            m: summary(
+                [e for e in eps if e["map"] == m], [p for p in paths if p["map"] == m], max_steps
+            )
             for m in sorted({e["map"] for e in eps})
         }
         report[Path(maps).name] = entry
@@ -139,12 +147,17 @@ def markdown(report: dict, sets) -> str:
     lines += ["", "Oracle misses by stage (`fireugv.failures`):", ""]
     for name in sets:
         r = report[Path(name).name]
-        lines.append(f"- {Path(name).name}: " + (", ".join(f"{k}: {v}" for k, v in r["oracle"].items() if v) or "none"))
+        lines.append(
+            f"- {Path(name).name}: "
+            + (", ".join(f"{k}: {v}" for k, v in r["oracle"].items() if v) or "none")
+        )
     return "\n".join(lines) + "\n"
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description="The task's ceiling: the oracle policy on each map set.")
+    ap = argparse.ArgumentParser(
+        description="The task's ceiling: the oracle policy on each map set."
+    )
     ap.add_argument("--sets", nargs="+", default=["train", "val", "test"])
     ap.add_argument("--episodes", nargs="+", type=int, default=[50, 30, 50])
     ap.add_argument("--out", default="results/task_ceiling")

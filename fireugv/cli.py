@@ -228,10 +228,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--policy", required=True,
-        help="astar (the camera-viewpoint searcher), astar_paper (the paper's frontier "
-             "baseline), random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a "
-             "labelled ground-truth variant: astar_fires (the true fires in its heat belief) or "
-             "oracle (true building, fires and pose: the task's ceiling)",
+        help="astar (the paper's frontier baseline), astar_viewpoint (the camera-viewpoint "
+             "searcher), random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a "
+             "labelled ground-truth variant: astar_fires (astar with the true fires in its heat "
+             "belief) or oracle (true building, fires and pose: the task's ceiling)",
     )  # fmt: skip
     p.add_argument(
         "--vs", help="a second policy on the same episodes (adds the t-test and chi-square tests)"

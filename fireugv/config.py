@@ -618,13 +618,14 @@ class HeuristicConfig:
     """The heuristic searcher (``fireugv.agent.heuristic``): plan on the SLAM occupancy grid toward
     the nearest fire in the heat belief, search with camera viewpoints while none is, spray in reach.
 
-    ``search`` picks the variant: ``viewpoint`` (camera-viewpoint search, the default) or ``frontier``
-    (the paper's baseline: frontier exploration; ``heuristic_preset("paper")``)."""
+    ``search`` picks the variant: ``frontier`` (the paper's baseline: frontier exploration, the
+    default) or ``viewpoint`` (camera-viewpoint search; ``heuristic_preset("viewpoint")``)."""
 
-    search: str = "viewpoint"
-    """``viewpoint``: goals are camera poses that see unsearched floor, scored by gain over time to
-    reach (``fireugv.agent.heuristic``); ``frontier``: the nearest frontier or unsearched floor cell
-    (the paper's baseline, ``heuristic_preset("paper")``)"""
+    search: str = "frontier"
+    """``frontier``: the nearest frontier or unsearched floor cell (the paper's baseline, the
+    default: on 30 maps/val episodes 63 % / 57 % against the viewpoint searcher's 43 % / 33 %,
+    ``results/searcher/``); ``viewpoint``: goals are camera poses that see unsearched floor, scored
+    by gain over time to reach (``fireugv.agent.heuristic``, ``heuristic_preset("viewpoint")``)"""
     plan_cell: float = 0.1
     """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
     inflate: float = 0.25
@@ -646,11 +647,11 @@ class HeuristicConfig:
     """[rad] viewpoint searcher: while spraying, turn back toward the fire's centre once it is off
     by more than this (the cone is 30 deg each side of the nozzle, 0.25 m ahead of the centre this
     bearing is measured from: the fire is kept in it until it is out)"""
-    spray_patience: int = 40
+    spray_patience: int = 24
     """[steps] after this many SPRAY steps at one fire, take it for out (0 = never): its heat can
     outlast it where the camera cannot look at those cells again. A fire at full intensity takes
-    about 14 steps under full exposure; a fire put out fades from the heat grid within a few frames,
-    which ends the spraying before this (the paper preset: 24)"""
+    about 14 steps under full exposure (the viewpoint preset: 40; a fire put out fades from its heat
+    grid within a few frames, which ends the spraying before that)"""
     spray_forget: float = 0.6
     """[m] heat within this of a fire taken for out is no goal for the rest of the episode"""
     aim_tol: float = math.radians(25)
@@ -723,13 +724,14 @@ class HeuristicConfig:
 
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
-    "paper": {"search": "frontier", "spray_patience": 24},
-    "oracle": {},
+    "viewpoint": {"search": "viewpoint", "spray_patience": 40},
+    "oracle": {"search": "viewpoint", "spray_patience": 40},
 }
-"""named ``HeuristicConfig`` overrides. ``default`` is the viewpoint searcher; ``paper`` the paper's
-baseline (A* toward the hottest detection, frontier exploration, threshold detection and spray);
-``oracle`` the searcher's settings on the ground-truth belief (``fireugv.oracle``), whose planner
-goes through door leaves and carts it knows will clear (``Belief.passable``)"""
+"""named ``HeuristicConfig`` overrides. ``default`` is the paper's baseline (A* toward the hottest
+detection, frontier exploration, threshold detection and spray); ``viewpoint`` the camera-viewpoint
+searcher; ``oracle`` the viewpoint searcher's settings on the ground-truth belief
+(``fireugv.oracle``), whose planner goes through door leaves and carts it knows will clear
+(``Belief.passable``): its approach, doors and spraying are the stronger"""
 
 
 def heuristic_preset(name: str) -> HeuristicConfig:

@@ -13,10 +13,10 @@ With two policies: a two-sample t-test on TTE (failures at the limit) and chi-sq
 success rates (scipy).
 
 Policies: a DQN checkpoint (``.pt``), ``random``, a ``HeuristicConfig`` YAML, and the heuristic
-presets (``HEURISTICS``): ``astar`` (the camera-viewpoint searcher), ``astar_paper`` (the paper's
-baseline: frontier exploration), and labelled ground-truth variants for measuring the task's
-parts: ``astar_fires`` (the searcher with the true fires painted into its heat belief) and
-``oracle`` (the true building, fires and pose: the task's ceiling; ``fireugv.oracle``).
+presets (``HEURISTICS``): ``astar`` (the paper's baseline: frontier exploration), ``astar_viewpoint``
+(the camera-viewpoint searcher), and labelled ground-truth variants for measuring the task's
+parts: ``astar_fires`` (``astar`` with the true fires painted into its heat belief) and ``oracle``
+(the true building, fires and pose: the task's ceiling; ``fireugv.oracle``).
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from .errors import FireUGVError
 
 HEURISTICS = {  # name -> (HeuristicConfig preset, belief source: fireugv.oracle.SOURCES)
     "astar": ("default", "sensors"),
-    "astar_paper": ("paper", "sensors"),
+    "astar_viewpoint": ("viewpoint", "sensors"),
     "astar_fires": ("default", "fires"),
     "oracle": ("oracle", "oracle"),
 }

@@ -101,7 +101,8 @@ def make_envs(cfg: RunConfig, n: int):
         if t.demo_fraction > 0:  # each worker's share of the run's demonstration window
             from .agent.demo import ExpertDemos
 
-            env = ExpertDemos(env, t.demo_fraction, -(-t.demo_until // n) if t.demo_until else 0)
+            env = ExpertDemos(env, t.demo_fraction, -(-t.demo_until // n) if t.demo_until else 0,
+                              expert=cfg.heuristic)  # fmt: skip
         return env
 
     if n == 1:

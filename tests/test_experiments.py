@@ -348,5 +348,8 @@ def test_task_ceiling_and_searcher_experiments_run_small(tmp_path):
     assert val["unavoidable_misses"] >= 1
     rep = searcher.run(val_episodes=1, test_episodes=1, out=tmp_path / "s", workers=1, max_steps=5,
                        progress=False)  # fmt: skip
-    assert set(rep) == {"val", "fires_val", "test"} and "oracle" in rep["test"]
+    assert set(rep) == {"val", "fires_val", "test", "fires_test"} and "oracle" in rep["test"]
+    again = searcher.run(val_episodes=1, test_episodes=1, out=tmp_path / "s", workers=1, max_steps=5,
+                         progress=False, runs=("val",))  # the others read back
+    assert again["test"] == rep["test"]
     assert "## val: maps/val, 1 episodes" in (tmp_path / "s" / "README.md").read_text()

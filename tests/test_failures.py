@@ -23,7 +23,9 @@ FIRE = np.array([[3.0, 0.0]])
 
 
 def truth(step: int, x: float, burning: bool = True, spraying: bool = False) -> GroundTruth:
-    fires = FireTruth(FIRE.copy(), np.array([0.3]), np.array([0.5 if burning else 0.0]), np.array([burning]))
+    fires = FireTruth(
+        FIRE.copy(), np.array([0.3]), np.array([0.5 if burning else 0.0]), np.array([burning])
+    )
     return GroundTruth(step, step * 0.25, Pose2(x, 0.0, 0.0), (0.0, 0.0), False, None, fires, 0,
                        spraying, 0.0, 200.0, np.zeros(0), np.zeros((0, 3)))  # fmt: skip
 
@@ -54,7 +56,10 @@ def test_each_stage_of_a_failed_episode_is_named():
 
 
 def test_a_stage_reached_near_the_limit_is_running_out_of_time():
-    assert run([(1, -4.0, True, False), (480, -4.0, True, True)], truth(500, -4.0)) == (OUT_OF_TIME, NOT_REACHED)
+    assert run([(1, -4.0, True, False), (480, -4.0, True, True)], truth(500, -4.0)) == (
+        OUT_OF_TIME,
+        NOT_REACHED,
+    )
     sprayed = truth(500, 2.0, spraying=True)
     w = EpisodeWitness(0.25)
     w.update(truth(1, 2.0), belief(True, True), Pose2())

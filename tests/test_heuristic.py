@@ -48,7 +48,10 @@ def test_a_view_blocked_by_a_wall_gains_nothing():
     behind_wall = np.array([[4.7, 1.5]])  # facing the wall, far from the doorway
     g = view_gain(wall, room, spec, behind_wall, 6.0, math.radians(20))
     assert g[0, 0] == 0.0
-    assert view_gain(np.ones(spec.shape, bool), room, spec, np.array([[6.0, 5.0]]), 6.0, FOV).max() == 0.0
+    assert (
+        view_gain(np.ones(spec.shape, bool), room, spec, np.array([[6.0, 5.0]]), 6.0, FOV).max()
+        == 0.0
+    )
 
 
 def test_view_gain_is_the_target_area_in_the_wedge():
@@ -63,7 +66,10 @@ def test_view_gain_is_the_target_area_in_the_wedge():
 def test_best_viewpoint_trades_gain_against_time():
     gain = np.zeros((2, 72))
     gain[0, 0], gain[1, 0] = 4.0, 5.0
-    near, far = best_viewpoint(gain, np.array([1.0, 30.0]), np.zeros(2), 0.8, 1.2, 2.0, 0.5)[:2], None
+    near, far = (
+        best_viewpoint(gain, np.array([1.0, 30.0]), np.zeros(2), 0.8, 1.2, 2.0, 0.5)[:2],
+        None,
+    )
     assert near == (0, 0), "a little less floor next door beats a little more 30 m away"
     assert best_viewpoint(np.zeros((2, 72)), np.ones(2), np.zeros(2), 0.8, 1.2, 2.0, 0.5) is None
     del far
@@ -134,7 +140,9 @@ def test_a_closed_door_seen_open_before_is_waited_at_then_retried_after_its_time
     pol._plan_grid(closed)
     assert pol._front(closed) == "transient"
     pol.path = [(2.0, 0.0)]
-    assert pol._follow(closed) == Action.TURN_LEFT and (pol.held_until > pol.t).any(), "then gives up on it"
+    assert pol._follow(closed) == Action.TURN_LEFT and (pol.held_until > pol.t).any(), (
+        "then gives up on it"
+    )
     pol.t += 1
     g = pol._plan_grid(closed)
     (r, c), _ = g.cell((1.0, 0.0))
@@ -176,9 +184,9 @@ def test_spraying_gives_up_after_its_patience_and_forgets_that_fire():
 
 
 def test_presets_and_factory():
-    assert preset("default").search == "viewpoint" and preset("paper").search == "frontier"
-    assert type(make_heuristic(preset("paper"))).__name__ == "FrontierBaseline"
-    assert isinstance(make_heuristic(), HeuristicPolicy)
+    assert preset("default").search == "frontier" and preset("viewpoint").search == "viewpoint"
+    assert type(make_heuristic()).__name__ == "FrontierBaseline"
+    assert isinstance(make_heuristic(preset("viewpoint")), HeuristicPolicy)
     with pytest.raises(ConfigError, match="heuristic preset 'nope'"):
         heuristic_preset("nope")
     with pytest.raises(ValueError, match="heuristic.search"):

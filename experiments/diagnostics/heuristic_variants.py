@@ -1,6 +1,6 @@
 """Heuristic policy variants side by side on the same episodes (maps/train or maps/val only).
 
-    python experiments/diagnostics/heuristic_variants.py astar astar_paper my_variant.yaml \
+    python experiments/diagnostics/heuristic_variants.py astar astar_viewpoint my_variant.yaml \
         --maps maps/val --episodes 12 [--out /tmp/variants]
 
 Each policy is an ``fireugv evaluate`` policy name or a ``HeuristicConfig`` YAML. Prints navigation
@@ -24,13 +24,20 @@ def main() -> None:
     args = ap.parse_args()
     if "test" in args.maps:
         raise SystemExit("tune on maps/train or maps/val only")
-    res = evaluate(args.policies, args.maps, args.episodes, 0, args.out, workers=args.workers, progress=False)
+    res = evaluate(
+        args.policies, args.maps, args.episodes, 0, args.out, workers=args.workers, progress=False
+    )
     for p in args.policies:
         s = res[p]
         fails = ", ".join(f"{k}: {v}" for k, v in s["failures"].items() if v)
-        maps = " ".join(f"{m} {100 * v['nav_success']:.0f}/{100 * v['ext_success']:.0f}" for m, v in s["per_map"].items())
-        print(f"{p}: nav {100 * s['nav_success']:.0f} %, ext {100 * s['ext_success']:.0f} %, "
-              f"coll {s['collisions_per_episode']:.2f} | {fails} | {maps}")
+        maps = " ".join(
+            f"{m} {100 * v['nav_success']:.0f}/{100 * v['ext_success']:.0f}"
+            for m, v in s["per_map"].items()
+        )
+        print(
+            f"{p}: nav {100 * s['nav_success']:.0f} %, ext {100 * s['ext_success']:.0f} %, "
+            f"coll {s['collisions_per_episode']:.2f} | {fails} | {maps}"
+        )
 
 
 if __name__ == "__main__":

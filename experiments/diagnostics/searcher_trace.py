@@ -1,7 +1,7 @@
 """What the heuristic searcher sees and chooses: snapshots of its belief, targets and goal.
 
     python experiments/diagnostics/searcher_trace.py --maps maps/val --map cross_a --seed 0 \
-        --steps 100 200 300 --out /tmp/trace [--policy astar|astar_fires|oracle|astar_paper]
+        --steps 100 200 300 --out /tmp/trace [--policy astar|astar_viewpoint|astar_fires|oracle]
 
 Writes one PNG per step (occupancy grey, searched floor tinted, targets red, heat orange, path
 blue, goal green, true fires magenta) and prints the actions, goals and per-step planning cost.
@@ -96,14 +96,22 @@ def main() -> None:
         p = u.truth.robot_pose
         if i % args.every == 0 or term or trunc:
             goal = getattr(pol, "goal", None)
-            g = f"({goal.x:.1f}, {goal.y:.1f}, {np.degrees(goal.heading):.0f} deg, gain {goal.gain:.1f})" if goal is not None and hasattr(goal, "gain") else goal
-            print(f"{i:3d} a={a} pose=({p.x:.1f}, {p.y:.1f}) goal={g} fire={getattr(pol, 'fire', None)} "
-                  f"burning={info['burning']} reached={info['reached_fire']} coll={info['collisions']}")
+            g = (
+                f"({goal.x:.1f}, {goal.y:.1f}, {np.degrees(goal.heading):.0f} deg, gain {goal.gain:.1f})"
+                if goal is not None and hasattr(goal, "gain")
+                else goal
+            )
+            print(
+                f"{i:3d} a={a} pose=({p.x:.1f}, {p.y:.1f}) goal={g} fire={getattr(pol, 'fire', None)} "
+                f"burning={info['burning']} reached={info['reached_fire']} coll={info['collisions']}"
+            )
         if term or trunc:
             break
     c = np.array(cost) * 1e3
-    print(f"{info['map']}: steps {info['step']}, extinguished {info['extinguished']}/{info['fires']}, "
-          f"policy ms/step median {np.median(c):.1f}, p99 {np.percentile(c, 99):.1f}")
+    print(
+        f"{info['map']}: steps {info['step']}, extinguished {info['extinguished']}/{info['fires']}, "
+        f"policy ms/step median {np.median(c):.1f}, p99 {np.percentile(c, 99):.1f}"
+    )
 
 
 if __name__ == "__main__":

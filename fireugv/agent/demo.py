@@ -1,6 +1,7 @@
 """Demonstrations for the DQN's replay: some training episodes are driven by the A* baseline.
 
-``ExpertDemos(env, fraction, until, seed)`` wraps a training env. At each reset it makes the coming
+``ExpertDemos(env, fraction, until, seed, expert)`` wraps a training env (``expert``: the
+``HeuristicConfig`` of the demonstrator, the run config's ``heuristic``). At each reset it makes the coming
 episode a demonstration with probability ``fraction`` (while the env has taken fewer than ``until``
 steps; 0 = always); in a demonstration, every ``info`` carries ``expert_action``, the A* baseline's
 action for the observation just returned (-1 otherwise), and ``demo`` (bool). The trainer executes
@@ -38,13 +39,13 @@ def expert_steps(env: gym.Env, expert, seeds):
 
 
 class ExpertDemos(gym.Wrapper):
-    def __init__(self, env: gym.Env, fraction: float, until: int = 0, seed: int = 0):
+    def __init__(self, env: gym.Env, fraction: float, until: int = 0, seed: int = 0, expert=None):
         super().__init__(env)
         if not 0.0 <= fraction <= 1.0:
             raise ValueError(f"demo fraction must be in [0, 1], got {fraction}")
         self.fraction, self.until = float(fraction), int(until)
         self.rng = np.random.default_rng(seed)
-        self.expert = make_heuristic()
+        self.expert = make_heuristic(expert)  # a HeuristicConfig (the run's ``heuristic``)
         self.active, self.steps = False, 0
 
     def _tag(self, obs, info: dict) -> dict:

@@ -1,5 +1,5 @@
 """The paper's heuristic baseline: A* on the SLAM occupancy grid toward the hottest detection,
-frontier exploration while there is none (``heuristic_preset("paper")``: ``search = "frontier"``).
+frontier exploration while there is none (``HeuristicConfig.search = "frontier"``, the default).
 
 On the robot's own belief (occupancy and heat grids, estimated pose — what the DQN sees, before
 cropping), each step:
@@ -34,10 +34,10 @@ from .astar import astar
 class FrontierBaseline:
     """``act(obs, belief) -> action``; the observation itself is not needed (same inputs, uncropped)."""
 
-    name = "astar_paper"
+    name = "astar"
 
     def __init__(self, cfg: HeuristicConfig | None = None):
-        self.cfg = cfg or heuristic_preset("paper")
+        self.cfg = cfg or heuristic_preset("default")
         self.reset()
 
     def reset(self) -> None:

@@ -136,10 +136,10 @@ class PlanGrid:
 class HeuristicPolicy:
     """``act(obs, belief) -> action`` (the module docstring); the observation itself is not needed."""
 
-    name = "astar"
+    name = "astar_viewpoint"
 
     def __init__(self, cfg: HeuristicConfig | None = None):
-        self.cfg = cfg or HeuristicConfig()
+        self.cfg = cfg or heuristic_preset("viewpoint")
         self.reset()
 
     def reset(self) -> None:
