@@ -351,5 +351,6 @@ def test_task_ceiling_and_searcher_experiments_run_small(tmp_path):
     assert set(rep) == {"val", "fires_val", "test", "fires_test"} and "oracle" in rep["test"]
     again = searcher.run(val_episodes=1, test_episodes=1, out=tmp_path / "s", workers=1, max_steps=5,
                          progress=False, runs=("val",))  # the others read back
-    assert again["test"] == rep["test"]
+    same = json.dumps(again["test"], sort_keys=True) == json.dumps(rep["test"], sort_keys=True)
+    assert same, "a run not redone is read back as it was written (NaN TTEs included)"
     assert "## val: maps/val, 1 episodes" in (tmp_path / "s" / "README.md").read_text()
