@@ -74,9 +74,8 @@ class EpisodeWitness:
         for i in range(n):
             if self.viewed[i] < 0 and _any_near(belief.searched, belief, centres[i], f.radius[i]):
                 self.viewed[i] = step
-            if self.detected[i] < 0:
-                hot = belief.heat >= DETECT_U8
-                if _any_near(hot, belief, centres[i], f.radius[i] + DETECT_MARGIN):
+            if self.detected[i] < 0:  # thresholded round the fire only, not over the whole grid
+                if _any_near(belief.heat, belief, centres[i], f.radius[i] + DETECT_MARGIN, DETECT_U8):
                     self.detected[i] = step
                     self.viewed[i] = step if self.viewed[i] < 0 else self.viewed[i]
 
@@ -112,8 +111,10 @@ class EpisodeWitness:
         return 1 if self.viewed[i] >= 0 else 0
 
 
-def _any_near(mask: np.ndarray | None, belief: Belief, centre: np.ndarray, radius: float) -> bool:
-    """Whether ``mask`` (over ``belief.spec``) is set at any cell within ``radius`` of ``centre``."""
+def _any_near(mask: np.ndarray | None, belief: Belief, centre: np.ndarray, radius: float,
+              at_least=True) -> bool:  # fmt: skip
+    """Whether ``mask`` (over ``belief.spec``) is set (at least ``at_least``) at any cell within
+    ``radius`` of ``centre``."""
     if mask is None:
         return False
     spec = belief.spec
@@ -131,7 +132,7 @@ def _any_near(mask: np.ndarray | None, belief: Belief, centre: np.ndarray, radiu
     disc = np.hypot(xs[None, c0:c1] - centre[0], ys[r0:r1, None] - centre[1]) <= max(
         radius, spec.resolution
     )
-    return bool(mask[r0:r1, c0:c1][disc].any())
+    return bool((mask[r0:r1, c0:c1][disc] >= at_least).any())
 
 
 def counts(episodes: list[dict]) -> dict:

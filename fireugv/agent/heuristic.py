@@ -41,6 +41,7 @@ from ..geometry import wrap_angle
 from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import distance_field, path_to
+from .frontier_baseline import FrontierBaseline
 from .viewpoints import Viewpoint, best_viewpoint, view_gain, visible_cells
 
 MAX_CANDIDATES = 200  # viewpoints scored per search: the nearest by path
@@ -61,8 +62,6 @@ def make_heuristic(cfg: HeuristicConfig | None = None):
     if cfg.search == "viewpoint":
         return HeuristicPolicy(cfg)
     if cfg.search == "frontier":
-        from .frontier_baseline import FrontierBaseline
-
         return FrontierBaseline(cfg)
     raise ValueError(f"heuristic.search: {cfg.search!r} is not one of viewpoint, frontier")
 
@@ -611,19 +610,8 @@ class HeuristicPolicy:
         return bool((b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any())
 
     # ------------------------------------------------------------------ driving
-    def _track_stuck(self, pose) -> None:
-        if (
-            self.last_pose is not None
-            and math.hypot(pose.x - self.last_pose.x, pose.y - self.last_pose.y) < 0.02
-            and self._moving
-        ):
-            self.stuck = min(self.stuck + 2, 6)
-            ahead = self.cfg.inflate + 0.1
-            self.bumps.append((pose.x + ahead * math.cos(pose.yaw), pose.y + ahead * math.sin(pose.yaw),
-                               self.t + self.cfg.bump_memory))  # fmt: skip
-        else:
-            self.stuck = max(0, self.stuck - 1)
-        self.last_pose = pose
+    # pushing without moving: the same counter and felt-obstacle memory as the paper's baseline
+    _track_stuck = FrontierBaseline._track_stuck
 
     def _follow(self, b: Belief) -> int:
         c, pose = self.cfg, b.pose
