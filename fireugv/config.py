@@ -720,38 +720,10 @@ class HeuristicConfig:
     closed (blocked) for ``door_retry`` steps and the plan goes elsewhere"""
     door_retry: int = 100
     """[steps] a passage given up on is tried again after this long"""
-    fire_commit: bool = True
-    """frontier search: keep the fire it is driving to while its heat lasts (with two fires of
-    about the same heat, the hottest cell takes turns between them and the robot between goals),
-    and drive on to the fire from the edge of the disk its plan ends on (a plan ending within a
-    look-ahead of the robot leaves nothing to follow)"""
-    door_search: bool = True
-    """frontier search: plan to a fire (and, with no frontier reachable, to unknown space) through
-    known floor, unknown space within ``unknown_reach`` of it, and passages seen open before (a
-    door the LiDAR saw shut is a wall in its map), waiting ``door_wait`` steps at a shut one; with no
-    way at all, watch the walls with unseen space behind them for a door to open
-    (``fireugv.agent.doors``)"""
-    unknown_reach: float = 2.0
-    """[m] door search: unknown cells this close to known floor (by a way round blocked cells) may
-    be planned through; farther ones not (no plan round the outside of the building)"""
-    door_reach: float = 0.9
-    """[m] door search: the robot waits this close to a shut passage (outside the inflation)"""
-    door_radius: float = 1.0
-    """[m] door search: a passage given up on closes the passages within this of it"""
-    watch_range: float = 7.0
-    """[m] door search: wall within this of a watch point counts as watched"""
-    watch_wait: int = 40
-    """[steps] door search: turning on the spot at a watch point this long (the maps' doors stay
-    shut 6-15 s)"""
-    watch_memory: int = 300
-    """[steps] door search: walls watched are not watched again for this long"""
-    step_time: float = 0.25
-    """[s] one env step (the env's control period), for the time a wait takes"""
 
 
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
-    "paper": {"fire_commit": False, "door_search": False},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }

@@ -33,8 +33,6 @@ from .errors import FireUGVError
 
 HEURISTICS = {  # name -> (HeuristicConfig preset, belief source: fireugv.oracle.SOURCES)
     "astar": ("default", "sensors"),
-    "astar_paper": ("paper", "sensors"),
-    "astar_paper_fires": ("paper", "fires"),
     "astar_viewpoint": ("viewpoint", "sensors"),
     "astar_fires": ("default", "fires"),
     "oracle": ("oracle", "oracle"),
@@ -44,24 +42,10 @@ PROTOCOL = "balanced"
 """episode i on map i mod n (the paper's protocol); recorded in results.json's meta"""
 
 
-def split_source(name: str) -> tuple[str, str | None]:
-    """``"my.yaml@fires"`` -> (``"my.yaml"``, ``"fires"``): a HeuristicConfig YAML run on another
-    belief (``fireugv.oracle.SOURCES``); any other name -> (name, None)."""
-    from .oracle import SOURCES
-
-    base, _, source = name.rpartition("@")
-    if base and Path(base).suffix in (".yaml", ".yml"):
-        if source not in SOURCES:
-            raise FireUGVError(f"--policy {name!r}: belief {source!r}, expected one of {', '.join(SOURCES)}")
-        return base, source
-    return name, None
-
-
 def make_policy(name: str, seed: int):
     from .agent.heuristic import make_heuristic, preset
     from .agent.random_policy import RandomPolicy
 
-    name, _ = split_source(name)
     if name in HEURISTICS:
         return make_heuristic(preset(HEURISTICS[name][0]))
     if Path(name).suffix in (".yaml", ".yml"):
@@ -91,9 +75,6 @@ def heuristic_file(path: str):
 
 def belief_source(name: str) -> str:
     """What policy ``name``'s belief is made from (``fireugv.oracle.SOURCES``)."""
-    name, source = split_source(name)
-    if source is not None:
-        return source
     return HEURISTICS[name][1] if name in HEURISTICS else "sensors"
 
 
@@ -102,7 +83,6 @@ def policy_config(name: str) -> dict | None:
     from .agent.heuristic import preset
     from .config import to_dict
 
-    name, _ = split_source(name)
     if Path(name).suffix in (".yaml", ".yml"):
         return to_dict(heuristic_file(name))
     return to_dict(preset(HEURISTICS[name][0])) if name in HEURISTICS else None

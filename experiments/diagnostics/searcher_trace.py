@@ -4,8 +4,7 @@
         --steps 100 200 300 --out /tmp/trace [--policy astar|astar_viewpoint|astar_fires|oracle]
 
 Writes one PNG per step (occupancy grey, searched floor tinted, targets red, heat orange, path
-blue, goal green, true fires magenta, the frontier searcher's door search target a red cross (a shut passage) or diamond (a watch
-point)) and prints the actions, goals and per-step planning cost.
+blue, goal green, true fires magenta) and prints the actions, goals and per-step planning cost.
 maps/train and maps/val only.
 """
 
@@ -42,11 +41,6 @@ def snapshot(policy, b, env, path: Path) -> None:
         (r, c), ok = b.spec.world_to_cell(np.array([x, y]))
         if ok:
             img[r, c] = (230, 120, 0)
-    doors = getattr(policy, "doors", None)
-    if doors is not None and doors.target is not None:  # a shut passage or a watch point
-        (r, c), _ = b.spec.world_to_cell(np.array(doors.target[1]))
-        mark = cv2.MARKER_CROSS if doors.target[0] == "door" else cv2.MARKER_DIAMOND
-        cv2.drawMarker(img, (int(c), int(r)), (0, 0, 255), mark, 9, 2)
     goal = getattr(policy, "goal", None)
     if goal is not None and hasattr(goal, "heading"):
         (r, c), _ = b.spec.world_to_cell(np.array([goal.x, goal.y]))
@@ -110,7 +104,6 @@ def main() -> None:
             print(
                 f"{i:3d} a={a} pose=({p.x:.1f}, {p.y:.1f}) goal={g} fire={getattr(pol, 'fire', None)} "
                 f"burning={info['burning']} reached={info['reached_fire']} coll={info['collisions']}"
-                + (f" door={pol.doors.target}" if getattr(pol, "doors", None) and pol.doors.target else "")
             )
         if term or trunc:
             break

@@ -15,13 +15,6 @@ cropping), each step:
    most: then that fire is taken for out and its leftover heat is no goal); else turn toward the
    farthest point of the path (within 2.5 m of it) that a straight line reaches through the
    inflated grid, or drive forward when facing it; after a collision, turn away first.
-
-Two options (``HeuristicConfig``, off in the paper's preset, on in the default) handle what the
-paper's baseline leaves open: ``fire_commit`` keeps the fire it drives to while that fire's heat
-lasts, and its path ends at the fire, not at the edge of the disk round it; ``door_search`` plans to
-a fire (and, when no frontier is reachable, to unknown space) through known floor and through
-passages seen open before, waiting at a shut one, and with no way at all watches the walls for a
-door to open (``fireugv.agent.doors``).
 """
 
 from __future__ import annotations
@@ -36,7 +29,6 @@ from ..geometry import wrap_angle
 from ..grid import GridSpec, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
-from .doors import DoorSearch
 
 
 class FrontierBaseline:
@@ -63,12 +55,9 @@ class FrontierBaseline:
         self.spray_target: tuple[float, float] | None = None
         self.spray_steps = 0
         self.put_out: list[tuple[float, float]] = []  # fires taken for out (``spray_patience``)
-        self.doors = DoorSearch(self.cfg)  # ways through doors the map holds shut
 
     def act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
-        if c.door_search:
-            self.doors.remember(belief, self._block(belief))
         fire = self._hottest(belief)
         if fire is not None:
             d = math.hypot(fire[0] - pose.x, fire[1] - pose.y)
@@ -89,18 +78,10 @@ class FrontierBaseline:
         if fire is None and self.goal_is_fire:
             goal_moved = True  # the fire faded from the belief: explore again
         self.age += 1
-        waiting = self.doors.target is not None  # its plan goes through a shut door: no replan
-        if not self.path or goal_moved or self.age >= c.replan_every or (
-            not waiting and self._blocked(belief)
-        ):
+        if not self.path or goal_moved or self.age >= c.replan_every or self._blocked(belief):
             self._plan(belief, fire)
         if fire is not None and d <= c.spray_reach + 0.6:
-            self.path, self.doors.target = [fire], None  # the last stretch: straight at it
-        if self.doors.target is not None:
-            wait = self.doors.act(pose, self.t, self._spec(belief))
-            if wait is not None:
-                self._moving = False
-                return wait
+            self.path = [fire]  # the last stretch: straight at it
         return self._follow(pose, belief)
 
     # ------------------------------------------------------------------ pieces
@@ -111,29 +92,11 @@ class FrontierBaseline:
             r = max(1, round(self.cfg.spray_forget / b.spec.resolution))
             for rc in b.spec.world_to_cell(np.array(self.put_out))[0]:
                 cv2.circle(heat, (int(rc[1]), int(rc[0])), r, 0, -1)
-        if self.cfg.fire_commit and self.goal_is_fire and self.goal is not None:
-            kept = self._hottest_near(heat, b.spec, self.goal)
-            if kept is not None:
-                return kept
         idx = int(np.argmax(heat))
         if heat.flat[idx] < self.cfg.heat_threshold:
             return None
         rc = np.array(np.unravel_index(idx, heat.shape))
         return tuple(b.spec.cell_to_world(rc))
-
-    def _hottest_near(self, heat: np.ndarray, spec: GridSpec, goal, radius: float = 0.6):
-        """The hottest cell over the threshold within ``radius`` of ``goal`` (world), or None."""
-        (gr, gc), inside = spec.world_to_cell(np.array(goal))
-        if not inside:
-            return None
-        n = max(1, int(round(radius / spec.resolution)))
-        r0, c0 = max(gr - n, 0), max(gc - n, 0)
-        win = heat[r0 : gr + n + 1, c0 : gc + n + 1]
-        idx = int(np.argmax(win))
-        if win.flat[idx] < self.cfg.heat_threshold:
-            return None
-        r, cc = np.unravel_index(idx, win.shape)
-        return tuple(spec.cell_to_world(np.array([r + r0, cc + c0])))
 
     def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
         """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
@@ -166,14 +129,6 @@ class FrontierBaseline:
     def _block(self, b: Belief) -> int:
         """k: the coarse planning grid's cells are k x k blocks of ``b.spec``'s."""
         return max(1, int(round(self.cfg.plan_cell / b.spec.resolution)))
-
-    def _spec(self, b: Belief) -> GridSpec:
-        return b.spec.coarsened(self._block(b))
-
-    def _raw(self, b: Belief) -> np.ndarray:
-        """The planning grid's occupied cells (not inflated)."""
-        c = self.cfg
-        return block_occupancy(b.occupancy, self._block(b), c.free_u8, c.occupied_u8)[0]
 
     def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
         """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
@@ -223,13 +178,7 @@ class FrontierBaseline:
                 goal = np.zeros_like(frontier)
                 goal[kept] = True
                 target = kept
-        start = (int(sr), int(sc))
-        cells = astar(blocked, unknown, start, goal, target, self.cfg.unknown_cost)
-        if cells or not self.cfg.door_search:
-            self.doors.target = None
-        else:  # no way to the fire or a frontier: through a door seen open before, or watch
-            cells = self.doors.plan(blocked, self._raw(b), unknown, spec, start,
-                                    goal if fire is not None else goal | unknown, self.t, fire)  # fmt: skip
+        cells = astar(blocked, unknown, (int(sr), int(sc)), goal, target, self.cfg.unknown_cost)
         self.goal = (
             fire
             if fire is not None
@@ -237,8 +186,6 @@ class FrontierBaseline:
         )
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
-        if fire is not None and cells and self.cfg.fire_commit:
-            self.path.append(fire)  # on from the edge of the goal disk to the fire itself
         self._sight_grid = (blocked, spec)  # what the path was planned around, for ``_in_sight``
 
     def _unsearched(self, b: Belief, known_free: np.ndarray, spec: GridSpec, robot) -> np.ndarray:

@@ -41,12 +41,12 @@ from ..geometry import wrap_angle
 from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import distance_field, path_to
-from .doors import SURE_FREE_U8, SURE_STEPS
 from .frontier_baseline import FrontierBaseline
 from .viewpoints import Viewpoint, best_viewpoint, view_gain, visible_cells
 
 MAX_CANDIDATES = 200  # viewpoints scored per search: the nearest by path
 FACE_TOL = math.radians(15)  # [rad] a viewpoint's heading is faced within this
+SURE_FREE_U8, SURE_STEPS = 40, 6  # a cell seen at most this occupied this many steps was free
 WINDOW_STEP = 32  # [cells] the planning window's sides are multiples of this
 MARGIN = 3.0  # [m] the planning window: the known part of the map and this much around it
 
