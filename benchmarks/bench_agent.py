@@ -1,9 +1,10 @@
 """Agent speed: replay costs, learner updates/s per speed option, training env-steps/s, and
 Stable-Baselines3's DQN beside ours on the same env and hyperparameters.
 
-    python benchmarks/bench_agent.py [--quick] [--parts replay,learner,train,sb3] [--seed 0]
+    python benchmarks/bench_agent.py [--quick] [--parts replay,learner,profile,train,sb3] [--seed 0]
         [--capacity 50000] [--sample-calls 2000]
         [--updates 20] [--rounds 5] [--learn-updates 40] [--no-compile]
+        [--profile-steps 6000] [--profile-learning-starts 1000] [--profile-rounds 2]
         [--train-steps 3500] [--train-learning-starts 500]
         [--sb3-steps 8000] [--sb3-learning-starts 1000] [--eval-per-map 2]
         [--json results/bench_agent.json] [--out results/bench_agent.md]
@@ -20,7 +21,12 @@ Stable-Baselines3's DQN beside ours on the same env and hyperparameters.
    option still learns. Rows marked * rebuild the learner's optimiser here only (not a
    ``LearnerConfig`` option): ``Adam(fused=False)``, the per-parameter loop it used before. One
    bf16 update also runs under ``ONEDNN_VERBOSE`` to list the oneDNN kernels (AMX or not).
-3. ``train``: ``fireugv.train.Trainer`` (PER, evaluation off) on maps/train for ``train_steps``
+3. ``profile``: ``configs/main.yaml`` trained for ``profile_steps`` in each of the trainer's
+   layouts (``LAYOUTS``: lockstep or the learner thread, one collecting process or one per env),
+   interleaved over ``profile_rounds``: steps/s, the env's time per step where it runs, the
+   learner's per update, what the loop and each side wait for the other (``train.csv``'s ``*_ms``
+   columns, ``fireugv.loop_clock``), and the bound ``max(env, learner / train_freq)`` beside it.
+   ``train``: ``fireugv.train.Trainer`` (PER, evaluation off) on maps/train for ``train_steps``
    with one and two env workers: steps/s before and after ``learning_starts`` from ``train.csv``,
    the wall time of ``run()``, and the 300,000-step protocol's minutes extrapolated from them.
 4. ``sb3``: Stable-Baselines3's DQN (the optional ``bench`` extra) on the same env through an
@@ -37,6 +43,7 @@ import argparse
 import contextlib
 import csv
 import json
+import dataclasses
 import os
 import platform
 import subprocess
@@ -67,7 +74,8 @@ VARIANTS = {
 }
 QUICK = dict(capacity=2_000, sample_calls=50, updates=2, rounds=2, learn_updates=5, compile=False,
              train_steps=120, train_learning_starts=60, train_envs=(1,), sb3_steps=160,
-             sb3_learning_starts=80, sb3_envs=1, eval_per_map=1, eval_max_steps=20)  # fmt: skip
+             sb3_learning_starts=80, sb3_envs=1, eval_per_map=1, eval_max_steps=20, profile_steps=200,
+             profile_learning_starts=60, profile_rounds=1)  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------------
@@ -329,6 +337,69 @@ def bench_train(steps: int, learning_starts: int, envs: tuple, seed: int, tmp: P
 
 
 # ---------------------------------------------------------------------------------------------
+# 3b. a training run's profile: the main config, where each side's time goes, and the bound
+
+LAYOUTS = {  # name -> train overrides
+    "lockstep, a worker per env": {"overlap": False, "collectors": 2},
+    "learner thread, one collector": {"overlap": True, "collectors": 1},
+    "learner thread, a worker per env": {"overlap": True, "collectors": 2},
+}
+"""the trainer's layouts on two envs: updates in the loop between a vector step's start and its
+end (lockstep) or in the learner thread (``train.overlap``); the envs in one collecting process or
+one process each (``train.collectors``)"""
+
+
+def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: Path) -> dict:
+    """A ``Trainer`` run of ``configs/main.yaml`` for ``steps`` with ``layout``'s train fields
+    (evaluation and replay checkpoints off); the per-step parts from its train.csv windows after
+    the first learning one (the worlds of the maps are built in the first episodes)."""
+    from fireugv.train import Trainer, load_run_config
+
+    log_every = max(100, (steps - learning_starts) // 8)
+    cfg = load_run_config(ROOT / "configs" / "main.yaml", {"train": {
+        "steps": steps, "learning_starts": learning_starts, "seed": seed, "maps": str(ROOT / "maps" / "train"),
+        "eval_every": 0, "log_every": log_every, "checkpoint_every": 10 * steps, "save_replay": False,
+        **layout}})  # fmt: skip
+    t0 = time.perf_counter()
+    Trainer(cfg, out, progress=False, command="bench_agent profile").run()
+    wall = time.perf_counter() - t0
+    with open(out / "train.csv") as fh:
+        rows = [r for r in csv.DictReader(fh) if int(r["step"]) > learning_starts + log_every]
+    rows = rows or list(csv.DictReader(open(out / "train.csv")))[-1:]
+    mean = lambda k: float(np.mean([float(r[k]) for r in rows]))  # noqa: E731
+    sps = len(rows) / sum(1.0 / float(r["steps_per_s"]) for r in rows)  # equal windows: harmonic
+    wall_ms, env_ms, t = 1e3 / sps, mean("env_ms"), cfg.train
+    from fireugv.train import collector_count
+
+    collectors = max(1, collector_count(cfg))
+    learn_ms = mean("learn_ms")  # per env step, wherever the learner runs
+    per_update = mean("learn_ms_per_update")
+    bound_ms = max(env_ms, per_update / t.train_freq)
+    return {"layout": layout, "collectors": collectors, "overlap": t.overlap, "steps": int(rows[-1]["step"]),
+            "windows": len(rows), "wall_s": wall, "steps_per_s": sps, "env_ms": env_ms,
+            "learn_ms_per_update": per_update, "learn_ms": learn_ms,
+            "act_add_ms": mean("act_ms") + mean("add_ms"), "loop_wait_ms": mean("wait_ms") + mean("lag_ms"),
+            "collector_wait_ms": max(0.0, wall_ms - env_ms / collectors),
+            "learner_wait_ms": max(0.0, wall_ms - learn_ms) if t.overlap else float("nan"),
+            "bound_steps_per_s": 1e3 / bound_ms, "vs_bound": (1e3 / bound_ms) / sps,
+            "protocol_minutes": PROTOCOL_STEPS / sps / 60}  # fmt: skip
+
+
+def bench_profile(steps: int, learning_starts: int, rounds: int, seed: int, tmp: Path) -> dict:
+    """Every layout ``rounds`` times, interleaved (a noisy machine drifts); the median run of each."""
+    runs = {name: [] for name in LAYOUTS}
+    for k in range(rounds):
+        for name, layout in LAYOUTS.items():
+            folder = tmp / f"profile_{k}_{list(LAYOUTS).index(name)}"
+            runs[name].append(profile_run(steps, learning_starts, layout, seed, folder))
+    out = {}
+    for name, rs in runs.items():
+        best = sorted(rs, key=lambda r: r["steps_per_s"])[len(rs) // 2]
+        out[name] = best | {"rounds_steps_per_s": [r["steps_per_s"] for r in rs]}
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
 # 4. Stable-Baselines3 side by side
 
 
@@ -353,7 +424,11 @@ def make_sb3_env(maps: str, max_steps: int | None = None) -> gym.Env:
     import fireugv  # noqa: F401  (registers FireUGV-v0 in a fresh worker)
     from fireugv.config import EnvConfig
 
-    cfg = EnvConfig() if max_steps is None else EnvConfig(max_steps=max_steps)
+    from fireugv.config import TrainConfig
+
+    # the env of our training runs: the training camera period (``train.camera_period``)
+    cfg = EnvConfig(camera_period=TrainConfig().camera_period)
+    cfg = cfg if max_steps is None else dataclasses.replace(cfg, max_steps=max_steps)
     return GridVelocityObs(gym.make("FireUGV-v0", maps=maps, config=cfg))
 
 
@@ -529,11 +604,12 @@ def bench_sb3(steps: int, learning_starts: int, n_envs: int, per_map: int, max_s
 # ---------------------------------------------------------------------------------------------
 
 
-def run(parts: tuple = ("replay", "learner", "train", "sb3"), seed: int = 0, capacity: int = 50_000,
+def run(parts: tuple = ("replay", "learner", "profile", "train", "sb3"), seed: int = 0, capacity: int = 50_000,
         sample_calls: int = 2_000, updates: int = 20, rounds: int = 5, learn_updates: int = 40,
         compile: bool = True, train_steps: int = 3_500, train_learning_starts: int = 500,
         train_envs: tuple = (1, 2), sb3_steps: int = 8_000, sb3_learning_starts: int = 1_000,
-        sb3_envs: int = 2, eval_per_map: int = 2, eval_max_steps: int = 500) -> dict:  # fmt: skip
+        sb3_envs: int = 2, eval_per_map: int = 2, eval_max_steps: int = 500, profile_steps: int = 6_000,
+        profile_learning_starts: int = 1_000, profile_rounds: int = 2) -> dict:  # fmt: skip
     """Run the benchmark ``parts``; returns their numbers and the settings."""
     settings = {k: v for k, v in locals().items()}
     res = {"settings": settings, "fireugv": fireugv.__version__, "commit": git_commit(), "cpu": cpu_info(),
@@ -543,6 +619,8 @@ def run(parts: tuple = ("replay", "learner", "train", "sb3"), seed: int = 0, cap
             "replay": lambda: bench_replay(capacity, sample_calls, seed),
             "learner": lambda: {"variants": bench_learner(updates, rounds, learn_updates, seed, compile),
                                 "onednn_bf16": onednn_kernels(True), "onednn_fp32": onednn_kernels(False)},
+            "profile": lambda: bench_profile(profile_steps, profile_learning_starts, profile_rounds, seed,
+                                             Path(tmp)),
             "train": lambda: bench_train(train_steps, train_learning_starts, tuple(train_envs), seed, Path(tmp)),
             "sb3": lambda: bench_sb3(sb3_steps, sb3_learning_starts, sb3_envs, eval_per_map, eval_max_steps,
                                      seed, Path(tmp)),
@@ -628,6 +706,27 @@ def _table_runs(runs: dict) -> list[str]:
     return lines
 
 
+def _table_profile(res: dict) -> list[str]:
+    s = res["settings"]
+    lines = ["## A training run, profiled (`configs/main.yaml`)", "",
+             f"{s['profile_steps']} env steps per run, learning_starts {s['profile_learning_starts']}, each "
+             f"layout {s['profile_rounds']} times interleaved (the median run shown; every run's steps/s in the "
+             "last column); the parts from train.csv's windows after the first learning one. Per env step [ms]: "
+             "the env where it runs (its worker, the A* demonstrator included), the learner (per update, and per "
+             "env step wherever it runs), the loop's own acting and storing, and what each side waits for the "
+             "other. Bound: `max(env, learner / train_freq)`, the env on one core and the learner on the other.",
+             "", "| layout | collectors | steps/s | env ms | learner ms / update | learner ms | act + add ms | "
+             "loop waits ms | a collector waits ms | learner waits ms | bound steps/s | bound / steps/s | 300k min | "
+             "every run steps/s |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]  # fmt: skip
+    for name, r in res["profile"].items():
+        runs = ", ".join(f"{x:.0f}" for x in r["rounds_steps_per_s"])
+        lines.append(f"| {name} | {r['collectors']} | {r['steps_per_s']:.1f} | {r['env_ms']:.2f} | "
+                     f"{r['learn_ms_per_update']:.1f} | {r['learn_ms']:.2f} | {r['act_add_ms']:.2f} | "
+                     f"{r['loop_wait_ms']:.2f} | {r['collector_wait_ms']:.2f} | {r['learner_wait_ms']:.2f} | "
+                     f"{r['bound_steps_per_s']:.0f} | {r['vs_bound']:.2f}x | {r['protocol_minutes']:.0f} | {runs} |")  # fmt: skip
+    return lines
+
+
 def _table_sb3(res: dict) -> list[str]:
     s, r = res["settings"], res["sb3"]
     if "skipped" in r:
@@ -661,6 +760,8 @@ def table(res: dict) -> str:
         lines += _table_replay(res["replay"]) + [""]
     if "learner" in res:
         lines += _table_learner(res, res["cpu"]) + [""]
+    if "profile" in res:
+        lines += _table_profile(res) + [""]
     if "train" in res:
         s = res["settings"]
         lines += ["## Training loop (`Trainer`, PER, evaluation off)", "",
@@ -679,13 +780,14 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="tiny sizes (the smoke test's)")
     ap.add_argument(
-        "--parts", default="replay,learner,train,sb3", help="comma-separated parts to run"
+        "--parts", default="replay,learner,profile,train,sb3", help="comma-separated parts to run"
     )
     ap.add_argument("--seed", type=int, default=0)
     for name, default in (("capacity", 50_000), ("sample-calls", 2_000), ("updates", 20), ("rounds", 5),
                           ("learn-updates", 40), ("train-steps", 3_500), ("train-learning-starts", 500),
                           ("sb3-steps", 8_000), ("sb3-learning-starts", 1_000), ("sb3-envs", 2),
-                          ("eval-per-map", 2), ("eval-max-steps", 500)):  # fmt: skip
+                          ("eval-per-map", 2), ("eval-max-steps", 500), ("profile-steps", 6_000),
+                          ("profile-learning-starts", 1_000), ("profile-rounds", 2)):  # fmt: skip
         ap.add_argument(
             f"--{name}",
             type=int,

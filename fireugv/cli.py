@@ -142,7 +142,12 @@ def cmd_train(args) -> int:
 
     overrides = {"train": {k: v for k, v in (("steps", args.steps), ("seed", args.seed),
                  ("n_envs", args.n_envs), ("eval_every", args.eval_every)) if v is not None}}  # fmt: skip
+    if args.device is not None:
+        overrides["learner"] = {"device": args.device}
     cfg = load_run_config(args.config, overrides)
+    from .agent.dqn import resolve_device
+
+    resolve_device(cfg.learner.device)  # a device this machine lacks fails before any work
     res = Trainer(cfg, args.out, resume=args.resume).run()
     print(f"trained {res['step']} steps, {res['episodes']} episodes; best eval (extinguished, "
           f"navigation, return) on {cfg.train.eval_maps}: {res['best']}")  # fmt: skip
@@ -272,10 +277,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--resume", action="store_true", help="continue the run in --out from its last checkpoint"
     )
     p.add_argument("--seed", type=int, help="run seed (default: the config's, 0)")
-    p.add_argument("--n-envs", type=int, help="env worker processes (default 2)")
+    p.add_argument("--n-envs", type=int, help="envs collecting in parallel (default 2)")
     p.add_argument(
         "--eval-every", type=int, help="env steps between evaluations on maps/val (0 = never)"
     )
+    p.add_argument("--device", help="where the learner trains: cpu (default), cuda, cuda:N, or auto "
+                   "(CUDA when torch sees a GPU); the envs always run on the CPU cores")  # fmt: skip
     p.set_defaults(fn=cmd_train)
 
     p = sub.add_parser(

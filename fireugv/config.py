@@ -570,6 +570,9 @@ class LearnerConfig:
     """``torch.compile`` the Q-network"""
     threads: int = 1
     """[-] torch intra-op threads of the learner (the env workers use the other cores)"""
+    device: str = "cpu"
+    """where the learner's networks train: ``cpu``, ``cuda`` (``cuda:N``) or ``auto`` (CUDA when
+    torch sees a GPU, else the CPU); acting stays on the CPU beside the env workers"""
 
 
 @dataclass(frozen=True)
@@ -590,13 +593,28 @@ class TrainConfig:
     evaluation always uses the map's zones)"""
     spawn_near_distance: float = 5.0
     """[m] farthest path length to the fire's edge of a near-fire training spawn"""
+    camera_period: int = 2
+    """[steps] the *training* envs' camera period (``EnvConfig.camera_period``; 0 = the env's own):
+    rendering is about a third of an env step. At period 2 the heat grid detects the same fires on
+    the same trajectories, 3-7 steps later on average (``results/camera_period``); evaluation and
+    checkpoints keep ``env.camera_period``"""
     demo_fraction: float = 0.0
     """[-] chance that a training episode is driven by the A* baseline, its transitions stored in the
     replay like the agent's own (``fireugv.agent.demo``); 0 = none"""
     demo_until: int = 0
     """[env steps] demonstrations only before this step of the run (0 = the whole run)"""
     n_envs: int = 2
-    """[-] env worker processes collecting in parallel with the learner"""
+    """[-] envs collecting in parallel with the learner (a vector step adds one transition each)"""
+    overlap: bool = True
+    """the learner trains in a thread beside the collecting loop (``fireugv.learner_thread``: at
+    most 4 updates behind, the same replay ratio); False: in lockstep between starting a vector
+    step and collecting it, which makes a run bit-for-bit reproducible"""
+    collectors: int = 0
+    """[-] worker processes the envs are split over, each stepping its envs in turn (0: one per env,
+    at most one per core; a single env then steps in the main process). The split changes only the
+    speed: the same seeds give the same transitions. On 2 cores with the learner thread, a worker
+    per env ran the main config at 147-154 steps/s against 136-137 for one collecting process
+    (``results/bench_agent.md``)"""
     learning_starts: int = 5_000
     """[env steps] random-policy warm-up before the first gradient step"""
     train_freq: int = 4

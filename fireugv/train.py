@@ -4,12 +4,20 @@ One loop, read in one sitting (after CleanRL's ``dqn_atari.py``)::
 
     actions = epsilon-greedy(Q(obs))                  # epsilon: 1.0 -> 0.1 exponentially
     envs.step_async(actions)                          # the env workers step ...
-    for each gradient step due: learner.update(replay.sample())   # ... while the learner trains
+    learner thread: the gradient steps now due        # ... while the learner trains (or, with
+                    (replay.sample, learner.update)   #     train.overlap false, the loop runs them
+                                                      #     here, in lockstep)
     next_obs, ... = envs.step_wait()
     replay.add(real transitions only)                 # Gymnasium 1.x next-step autoreset: the step
                                                       # after an episode end is the reset, not a move
     every target_update steps: copy the target net; every eval_every: evaluate on maps/val;
     every checkpoint_every: atomic checkpoint (model, optimizer, replay, schedules, RNG states)
+
+The envs run in ``train.collectors`` worker processes (``fireugv.collectors``, observations in
+shared memory), at ``train.camera_period`` (the training envs only). The learner thread
+(``fireugv.learner_thread``) keeps one update per ``train_freq`` env steps, at most four behind the
+loop, and is drained before every checkpoint and evaluation. ``train.csv`` says where each window's
+time went (``fireugv.loop_clock``: the env in its worker, acting, learning, storing, waiting).
 
 The run folder holds ``config.yaml`` (the resolved config), ``meta.json`` (package version, git
 commit, command), ``train.csv``, ``eval.csv``, ``checkpoints/last.pt`` (+ ``replay_<step>.npz``),
@@ -21,6 +29,7 @@ same epsilon/beta schedules, the same replay contents and RNG states; the rows i
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import io
@@ -42,8 +51,8 @@ from .errors import ConfigError, FireUGVError
 NO_SCORE = (-1.0, -1.0, -math.inf)  # (extinguishing, navigation, return) before any evaluation
 # fields that may differ between a checkpoint's config and the one a run resumes with
 RESUMABLE = {"train.steps", "train.log_every", "train.eval_every", "train.eval_episodes",
-             "train.checkpoint_every", "learner.bf16", "learner.channels_last", "learner.compile",
-             "learner.threads"}  # fmt: skip
+             "train.checkpoint_every", "train.collectors", "train.overlap", "learner.bf16", "learner.channels_last",
+             "learner.compile", "learner.threads", "learner.device"}  # fmt: skip
 
 
 def git_commit() -> str:
@@ -85,43 +94,73 @@ def atomic_write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def make_envs(cfg: RunConfig, n: int):
-    """``n`` FireUGV-v0 envs: worker processes (``AsyncVectorEnv``) for n > 1, in-process for 1."""
+def training_env(cfg: RunConfig, n: int):
+    """One of the run's ``n`` training envs: FireUGV-v0 on ``train.maps`` with the training env
+    config, the A* demonstrator's share of the episodes (``train.demo_fraction``) and the step
+    clock (``info["env_s"]``). Module level, so that env worker processes can build it."""
     import gymnasium as gym
-    from gymnasium.vector import AsyncVectorEnv, AutoresetMode, SyncVectorEnv
 
     import fireugv  # noqa: F401
 
-    maps, env_cfg = cfg.train.maps, training_env_config(cfg)
+    from .loop_clock import StepClock
 
     t = cfg.train
+    env = gym.make("FireUGV-v0", maps=t.maps, config=training_env_config(cfg))
+    if t.demo_fraction > 0:  # each env's share of the run's demonstration window
+        from .agent.demo import ExpertDemos
 
-    def make():
-        env = gym.make("FireUGV-v0", maps=maps, config=env_cfg)
-        if t.demo_fraction > 0:  # each worker's share of the run's demonstration window
-            from .agent.demo import ExpertDemos
+        env = ExpertDemos(env, t.demo_fraction, -(-t.demo_until // n) if t.demo_until else 0,
+                          expert=cfg.heuristic)  # fmt: skip
+    return StepClock(env)
 
-            env = ExpertDemos(env, t.demo_fraction, -(-t.demo_until // n) if t.demo_until else 0,
-                              expert=cfg.heuristic)  # fmt: skip
-        return env
 
-    if n == 1:
-        return SyncVectorEnv([make], autoreset_mode=AutoresetMode.NEXT_STEP)
-    return AsyncVectorEnv([make] * n, context="spawn", autoreset_mode=AutoresetMode.NEXT_STEP)
+def usable_cores() -> int:
+    """CPU cores this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def collector_count(cfg: RunConfig) -> int:
+    """Env worker processes of a run (``train.collectors``; 0 there: one per env, at most one per
+    core); 0 here means the envs step in the main process (a single env, auto)."""
+    t = cfg.train
+    if t.collectors:
+        return min(t.collectors, t.n_envs)
+    if t.n_envs == 1:
+        return 0
+    return max(1, min(t.n_envs, usable_cores()))
+
+
+def make_envs(cfg: RunConfig, n: int, collectors: int | None = None):
+    """``n`` training envs as one vector env (next-step autoreset): spread over ``collectors``
+    worker processes (``fireugv.collectors``; default ``collector_count(cfg)``), or in-process
+    for 0."""
+    import functools
+
+    from gymnasium.vector import AutoresetMode, SyncVectorEnv
+
+    from .collectors import Collectors
+
+    make = functools.partial(training_env, cfg, n)
+    w = collector_count(cfg) if collectors is None else collectors
+    if w == 0:
+        return SyncVectorEnv([make] * n, autoreset_mode=AutoresetMode.NEXT_STEP)
+    return Collectors(make, n, w)
 
 
 def training_env_config(cfg: RunConfig) -> EnvConfig:
-    """The env of the training episodes: ``cfg.env`` with the curriculum's near-fire spawns
-    (``train.spawn_near_fire``); evaluation and checkpoints keep ``cfg.env`` itself."""
+    """The env of the training episodes: ``cfg.env`` with the training camera period
+    (``train.camera_period``) and the curriculum's near-fire spawns (``train.spawn_near_fire``);
+    evaluation and checkpoints keep ``cfg.env`` itself."""
     t, r = cfg.train, dataclasses.replace
+    env = r(cfg.env, camera_period=t.camera_period) if t.camera_period else cfg.env
     if t.spawn_near_fire == 0:
-        return cfg.env
+        return env
     fire = r(
-        cfg.env.sim.fire,
+        env.sim.fire,
         spawn_near_fire=t.spawn_near_fire,
         spawn_near_distance=t.spawn_near_distance,
     )
-    return r(cfg.env, sim=r(cfg.env.sim, fire=fire))
+    return r(env, sim=r(env.sim, fire=fire))
 
 
 class Trainer:
@@ -276,6 +315,7 @@ class Trainer:
         from tqdm import tqdm
 
         from .agent.dqn import obs_to_arrays
+        from .loop_clock import LoopClock
 
         self._build()
         if self.resume_from:
@@ -296,35 +336,53 @@ class Trainer:
         bar = tqdm(total=t.steps, initial=self.step, unit="step", desc="train", disable=not self.progress,
                    dynamic_ncols=True, mininterval=0.5 if sys.stderr.isatty() else 30)  # fmt: skip
         due, stats, t0, s0 = 0.0, [], time.perf_counter(), self.step  # t0, s0: the rate's window
+        clock = LoopClock()  # where the window's time went (train.csv's *_ms columns)
+        bg = None  # the learner thread (``train.overlap``), else updates run in the loop
+        if t.overlap:
+            from .learner_thread import LearnerThread
+
+            bg = LearnerThread(self.learner, self.replay, c.dqn.batch_size)
+        self._bg = bg
         marks = {k: self.step // v if v else 0 for k, v in (("log", t.log_every), ("eval", t.eval_every),
                  ("ckpt", t.checkpoint_every), ("target", c.dqn.target_update))}  # fmt: skip
         try:
             while self.step < t.steps:
-                grid, vel = obs_to_arrays(obs)
-                eps = self.epsilon(self.step)
-                if self.step < t.learning_starts:
-                    actions = self.learner.random_actions(grid, self.rng)
-                else:
-                    actions = self.learner.act(grid, vel, eps, self.rng)
+                with clock("act"):
+                    grid, vel = obs_to_arrays(obs)
+                    eps = self.epsilon(self.step)
+                    if self.step < t.learning_starts:
+                        actions = self.learner.random_actions(grid, self.rng)
+                    else:
+                        actions = self.learner.act(grid, vel, eps, self.rng,
+                                                   net=bg.actor if bg else None)  # fmt: skip
                 demo = None
                 if "expert_action" in infos:  # demonstration episodes: the A* baseline drives
                     demo = infos["expert_action"] >= 0
                     actions = np.where(demo, infos["expert_action"], actions)
                 pending = _step_async(envs, actions)
-                for _ in range(int(due)):  # the learner trains while the workers step
-                    batch = self.replay.sample(c.dqn.batch_size, self.step)
-                    info = self.learner.update(batch)
-                    self.replay.update_priorities(batch.indices, info["td_abs"])
-                    stats.append((info["loss"], info["q"]))
+                if bg is not None:  # the thread trains while the loop collects
+                    clock.seconds["lag"] += bg.submit(int(due), self.step)
+                else:
+                    with clock("learn"):
+                        for _ in range(int(due)):  # the learner trains while the workers step
+                            batch = self.replay.sample(c.dqn.batch_size, self.step)
+                            info = self.learner.update(batch)
+                            self.replay.update_priorities(batch.indices, info["td_abs"])
+                            stats.append((info["loss"], info["q"]))
+                clock.updates += int(due)
                 due -= int(due)
-                next_obs, rew, term, trunc, infos = _step_wait(envs, pending)
+                with clock("wait"):
+                    next_obs, rew, term, trunc, infos = _step_wait(envs, pending)
                 if not np.all(np.isfinite(rew)):
                     raise FloatingPointError(
                         f"env returned a non-finite reward {rew} at step {self.step}"
                     )
                 valid = ~prev_done
-                self.replay.add(obs, actions, rew, next_obs, term, trunc, valid, demo)
+                with clock("add"), (bg.lock if bg else contextlib.nullcontext()):
+                    self.replay.add(obs, actions, rew, next_obs, term, trunc, valid, demo)
                 n = int(valid.sum())
+                clock.steps += n
+                clock.env_s += float(np.sum(infos["env_s"][valid])) if "env_s" in infos else 0.0
                 self.step += n
                 bar.update(n)
                 if self.step >= t.learning_starts and len(self.replay) >= c.dqn.batch_size:
@@ -342,25 +400,42 @@ class Trainer:
                     ep_ret[i] = 0.0
                 prev_done, obs = term | trunc, next_obs
                 if self._crossed(marks, "target", c.dqn.target_update):
-                    self.learner.sync_target()
+                    if bg is not None:
+                        bg.sync_target()  # after the updates queued before this step
+                    else:
+                        self.learner.sync_target()
                 if self._crossed(marks, "log", t.log_every):
+                    if bg is not None:
+                        stats += bg.take_stats()
+                        clock.seconds["learn"], bg.busy_s = bg.busy_s, 0.0
                     row = self._log_row(eps, stats, (self.step - s0) / (time.perf_counter() - t0))
-                    logs.write(row)
+                    logs.write(row | clock.row())
                     stats, t0, s0 = [], time.perf_counter(), self.step
+                    clock.reset()
                     bar.set_postfix(sps=f"{row['steps_per_s']:.0f}", ret=f"{row['ep_return']:.1f}",
                                     ext=f"{row['ext_rate']:.2f}", eps=f"{eps:.2f}")  # fmt: skip
                 if t.eval_every and self._crossed(marks, "eval", t.eval_every):
+                    if bg is not None:
+                        bg.drain()
                     self.periodic_eval()
                     t0, s0 = time.perf_counter(), self.step  # steps/s counts training only
+                    clock.reset()
                 if self._crossed(marks, "ckpt", t.checkpoint_every):
+                    if bg is not None:
+                        bg.drain()
                     self.save_checkpoint()
                     t0, s0 = time.perf_counter(), self.step
+                    clock.reset()
+            if bg is not None:
+                bg.drain()
         except BaseException:
             envs.close(terminate=True)  # a worker may hold a pending step: do not wait for it
             raise
         else:
             envs.close()
         finally:
+            if bg is not None:
+                bg.close()
             bar.close()
             logs.close()
         self.save_checkpoint()
@@ -498,8 +573,12 @@ class _CsvLog:
 
     def write(self, row: dict) -> None:
         if self.fh is None:
+            fields = list(row)
+            if self.append:  # the file's own columns (a run resumed by an older version has fewer)
+                with self.path.open(newline="") as fh:
+                    fields = next(csv.reader(fh), None) or fields
             self.fh = self.path.open("a" if self.append else "w", newline="")
-            self.writer = csv.DictWriter(self.fh, fieldnames=list(row))
+            self.writer = csv.DictWriter(self.fh, fieldnames=fields, extrasaction="ignore")
             if not self.append:
                 self.writer.writeheader()
         self.writer.writerow(row)

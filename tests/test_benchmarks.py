@@ -149,3 +149,22 @@ def test_bench_searcher_runs_small(tmp_path):
         assert r["steps"] == 6 and r["act_ms_p99"] >= r["act_ms_median"] >= 0.0
     assert res["policies"]["astar"]["speed_vs_astar"] == 1.0
     assert "| astar_viewpoint | 6 |" in bench_searcher.table(res)
+
+
+def test_bench_agent_profiles_each_layout_and_device_check_reports_the_cpu(tmp_path):
+    import subprocess
+
+    import bench_agent
+
+    res = bench_agent.run(parts=("profile",), profile_steps=160, profile_learning_starts=60, profile_rounds=1)
+    assert set(res["profile"]) == set(bench_agent.LAYOUTS)
+    for r in res["profile"].values():
+        assert r["steps_per_s"] > 0 and r["env_ms"] > 0 and r["learn_ms_per_update"] > 0
+        assert r["bound_steps_per_s"] > 0 and r["vs_bound"] > 0
+    text = bench_agent.table(res)
+    assert "| learner thread, a worker per env |" in text and "bound / steps/s" in text
+    out = subprocess.run(["bash", str(ROOT / "benchmarks" / "device_check.sh"), "1000", str(tmp_path / "dc")],
+                         cwd=ROOT, capture_output=True, text=True, timeout=600,
+                         env={**__import__("os").environ, "N_ENVS": "1"})  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "| cpu |" in out.stdout, out.stdout

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import pytest
+import torch
 import yaml
 from conftest import DATA, corridor
 
@@ -107,6 +108,10 @@ def test_train_then_evaluate_the_checkpoint_against_astar(tmp_path, capsys):
     assert main(argv) == 2  # the run exists: refused without --resume, nothing overwritten
     assert "pass --resume" in capsys.readouterr().err
     assert main([*argv[:4], "60", *argv[5:], "--resume"]) == 0
+    if not torch.cuda.is_available():  # a GPU this machine lacks: refused before any work
+        assert main([*argv[:6], str(tmp_path / "gpu_run"), *argv[7:], "--device", "cuda"]) == 2
+        assert "sees no CUDA GPU" in capsys.readouterr().err
+        assert not (tmp_path / "gpu_run").exists()
     ev = tmp_path / "ev"
     assert main(["evaluate", "--policy", str(run / "checkpoints" / "last.pt"), "--vs", "astar",
                  "--maps", str(maps), "--episodes", "1", "--workers", "1", "--out", str(ev),

@@ -55,9 +55,9 @@ def test_beta_anneals_linearly_and_stops_at_one():
     assert beta(0) == 0.4 and beta(150_000) == pytest.approx(0.7) and beta(10**7) == 1.0
 
 
-def _batch(n=64, seed=0):
+def _batch(n=64, seed=0, kind="uniform"):
     rng = np.random.default_rng(seed)
-    replay = make_replay("uniform", 256, n_envs=1, seed=seed)
+    replay = make_replay(kind, 256, n_envs=1, seed=seed)
     obs = {"occupancy": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
            "heat": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
            "velocity": np.zeros((1, 2), np.float32)}  # fmt: skip
@@ -178,3 +178,23 @@ def test_demo_margin_loss_makes_the_demonstrators_action_the_greedy_one():
     assert (q[:, 2] - np.delete(q, 2, axis=1).max(1) > 0.5).all(), "wins by about the margin"
     plain = DQNLearner(DQNConfig(), seed=0)
     assert plain.update(replay.sample(32))["margin"] == 0.0  # off by default: the paper's loss
+
+
+def test_device_selection_auto_is_the_cpu_here_and_bad_devices_are_named():
+    from fireugv.agent.dqn import resolve_device
+    from fireugv.errors import ConfigError
+
+    assert resolve_device("cpu") == torch.device("cpu")
+    want = "cuda" if torch.cuda.is_available() else "cpu"
+    assert resolve_device("auto").type == want
+    learner = DQNLearner(DQNConfig(), LearnerConfig(device="auto"), seed=0)
+    assert next(learner.net.parameters()).device.type == want
+    with pytest.raises(ConfigError, match="no device"):
+        resolve_device("gpu0")
+    with pytest.raises(ConfigError, match="expected cpu, cuda"):
+        resolve_device("meta")
+    if not torch.cuda.is_available():
+        with pytest.raises(ConfigError, match="sees no CUDA GPU"):
+            resolve_device("cuda")
+        with pytest.raises(ConfigError, match="sees no CUDA GPU"):
+            DQNLearner(DQNConfig(), LearnerConfig(device="cuda:0"), seed=0)

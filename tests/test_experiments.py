@@ -4,6 +4,7 @@ result, an ablation and the robustness conditions into main.json and tables.md."
 from __future__ import annotations
 
 import json
+import math
 import runpy
 import sys
 
@@ -354,3 +355,21 @@ def test_task_ceiling_and_searcher_experiments_run_small(tmp_path):
     same = json.dumps(again["test"], sort_keys=True) == json.dumps(rep["test"], sort_keys=True)
     assert same, "a run not redone is read back as it was written (NaN TTEs included)"
     assert "## val: maps/val, 1 episodes" in (tmp_path / "s" / "README.md").read_text()
+
+
+def test_camera_period_experiment_replays_one_trajectory_at_each_period(tmp_path):
+    sys.path.insert(0, str(ROOT / "experiments"))
+    import camera_period
+
+    summary = camera_period.run(sets=("val",), episodes=(1,), periods=(1, 2), out=tmp_path / "cp",
+                                workers=1, max_steps=60)  # fmt: skip
+    first, second = summary["val"]["1"], summary["val"]["2"]
+    assert first["fires"] == second["fires"] >= 1  # the same episode, the same fires
+    assert first["obs_diff"] == 0.0
+    assert first["delay_steps"] == 0.0 or math.isnan(first["delay_steps"])  # nan: none detected
+    assert second["obs_diff"] >= 0.0
+    data = json.loads((tmp_path / "cp" / "camera_period.json").read_text())
+    assert data["episodes"][0]["steps"] <= 60
+    assert "| 2 |" in (tmp_path / "cp" / "README.md").read_text()
+    with pytest.raises(SystemExit, match="maps/train and maps/val only"):
+        camera_period.run(sets=("test",), episodes=(1,), out=tmp_path / "x", workers=1)

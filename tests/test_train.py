@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 
 import numpy as np
@@ -190,7 +191,8 @@ def test_the_spawn_curriculum_is_for_training_envs_only(tiny, tmp_path):
     assert training_env_config(cfg).sim.fire.spawn_near_fire == 0.5
     assert training_env_config(cfg).sim.fire.spawn_near_distance == 3.0
     assert cfg.env.sim.fire.spawn_near_fire == 0.0  # what evaluation and checkpoints use
-    assert training_env_config(tiny_config(tiny, steps=300)) == tiny_config(tiny, steps=300).env
+    plain = tiny_config(tiny, steps=300)  # the training camera period only
+    assert training_env_config(plain) == dataclasses.replace(plain.env, camera_period=2)
     Trainer(cfg, tmp_path / "run").run()
     env = load_checkpoint(tmp_path / "run" / "checkpoints" / "last.pt")["run_config"].env
     assert (
@@ -318,3 +320,36 @@ def test_mend_log_keeps_the_history_that_went_on(tmp_path):
     before = log.read_bytes()
     assert mend_log(log) == 0 and log.read_bytes() == before  # in order: left as it is
     assert mend_log(tmp_path / "none.csv") == 0
+
+
+def test_training_envs_render_every_train_camera_period_steps_evaluation_every_env_one(tiny):
+    from fireugv.train import training_env_config
+
+    cfg = tiny_config(tiny)
+    assert cfg.train.camera_period == 2 and cfg.env.camera_period == 1
+    assert training_env_config(cfg).camera_period == 2
+    own = override(cfg, {"train": {"camera_period": 0}, "env": {"camera_period": 3}})
+    assert training_env_config(own).camera_period == 3  # 0: the env's own
+
+
+def test_lockstep_runs_are_reproducible_and_every_layout_logs_its_profile(tiny, tmp_path):
+    """``train.overlap: false`` gives the same run twice; the learner thread and the env workers
+    train the same budget; train.csv holds where each window's time went."""
+    cols = ("loss", "q_mean", "ep_return", "updates")
+    lock = [rows(Trainer(tiny_config(tiny, steps=160, overlap=False), tmp_path / f"l{i}",
+                         progress=False).run()["out"] + "/train.csv") for i in range(2)]  # fmt: skip
+    assert [[r[c] for c in cols] for r in lock[0]] == [[r[c] for c in cols] for r in lock[1]]
+    locked = load_checkpoint(tmp_path / "l0" / "checkpoints" / "last.pt")
+    for name, train in (("thread", {"overlap": True}),
+                        ("workers", {"overlap": True, "n_envs": 2, "collectors": 2})):  # fmt: skip
+        res = Trainer(tiny_config(tiny, steps=160, **train), tmp_path / name, progress=False).run()
+        assert res["step"] >= 160
+        log = rows(tmp_path / name / "train.csv")
+        assert int(log[-1]["updates"]) > 0
+        for c in ("env_ms", "act_ms", "learn_ms", "wait_ms", "add_ms", "lag_ms", "learn_ms_per_update"):
+            assert float(log[-1][c]) >= 0.0, c
+        assert float(log[-1]["env_ms"]) > 0 and float(log[-1]["learn_ms_per_update"]) > 0
+        ck = load_checkpoint(tmp_path / name / "checkpoints" / "last.pt")
+        assert ck["learner"]["updates"] >= int(log[-1]["updates"])  # drained before saving
+        if name == "thread":  # the same replay ratio: every update due was run
+            assert ck["learner"]["updates"] == locked["learner"]["updates"]

@@ -26,18 +26,41 @@ import torch
 import torch.nn.functional as F
 
 from ..config import DQNConfig, LearnerConfig
+from ..errors import ConfigError
 from .networks import QNetwork
 from .shield import shield_for
+
+
+def resolve_device(name: str) -> torch.device:
+    """``learner.device`` as a torch device: ``auto`` is CUDA when torch sees a GPU, else the CPU;
+    ``cuda`` without one, or an unknown name, is a ``ConfigError`` saying why."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    try:
+        dev = torch.device(name)
+    except (RuntimeError, ValueError) as e:
+        raise ConfigError(f"learner.device: {name!r} is no device; expected cpu, cuda, cuda:N or auto") from e
+    if dev.type not in ("cpu", "cuda"):
+        raise ConfigError(f"learner.device: {name!r}; expected cpu, cuda, cuda:N or auto")
+    if dev.type == "cuda":
+        if not torch.cuda.is_available():
+            raise ConfigError(f"learner.device: {name!r}, but torch {torch.__version__} sees no CUDA GPU "
+                              "here (use cpu or auto)")  # fmt: skip
+        if dev.index is not None and dev.index >= torch.cuda.device_count():
+            raise ConfigError(f"learner.device: {name!r}, but there are {torch.cuda.device_count()} GPUs")
+    return dev
 
 
 class DQNLearner:
     def __init__(self, cfg: DQNConfig, speed: LearnerConfig | None = None, n_actions: int = 5,
                  grid: int = 64, seed: int = 0, cell: float = 0.125):  # fmt: skip
         self.cfg, self.speed = cfg, speed or LearnerConfig()
+        self.device = resolve_device(self.speed.device)
         self.shield = shield_for(cfg, grid, cell)  # None: every action always allowed
         with torch.random.fork_rng():  # seeded initialisation, torch's global stream left as it was
             torch.manual_seed(seed)
             self.net = QNetwork(n_actions, grid, cfg.hidden, cfg.dueling)
+        self.net.to(self.device)
         self.target = copy.deepcopy(self.net).requires_grad_(False)
         # fused: one kernel for Adam's element-wise maths (its step was 42 % of an update unfused)
         self.optim = torch.optim.Adam(
@@ -52,16 +75,19 @@ class DQNLearner:
         self.updates = 0
 
     # ------------------------------------------------------------------ acting
-    def q_values(self, grid: np.ndarray, velocity: np.ndarray) -> np.ndarray:
-        """Q [B, |A|] for a batch of observations (uint8 grids [B, 2, G, G], velocities [B, 2])."""
-        with torch.no_grad(), self._autocast():
-            return self._net(*self._tensors(grid, velocity)).numpy()
+    def q_values(self, grid: np.ndarray, velocity: np.ndarray, net=None) -> np.ndarray:
+        """Q [B, |A|] for a batch of observations (uint8 grids [B, 2, G, G], velocities [B, 2]),
+        from the online net or ``net`` (a copy of it on the CPU: ``fireugv.learner_thread``)."""
+        net = self._net if net is None else net
+        device = next(net.parameters()).device
+        with torch.no_grad(), self._autocast(device):
+            return net(*self._tensors(grid, velocity, device)).float().cpu().numpy()
 
     def act(self, grid: np.ndarray, velocity: np.ndarray, epsilon: float,
-            rng: np.random.Generator) -> np.ndarray:  # fmt: skip
-        """Epsilon-greedy actions [B] (int64): greedy from the online net, random with ``epsilon``;
-        with the shield, both among the allowed actions only."""
-        q = self.q_values(grid, velocity)
+            rng: np.random.Generator, net=None) -> np.ndarray:  # fmt: skip
+        """Epsilon-greedy actions [B] (int64): greedy from the online net (or ``net``), random with
+        ``epsilon``; with the shield, both among the allowed actions only."""
+        q = self.q_values(grid, velocity, net)
         allowed = None if self.shield is None else self.shield.allowed(grid)
         greedy = (q if allowed is None else np.where(allowed, q, -np.inf)).argmax(axis=1)
         explore = rng.random(len(greedy)) < epsilon
@@ -84,13 +110,11 @@ class DQNLearner:
         c = self.cfg
         s, v = self._tensors(batch.grid, batch.velocity)
         s2, v2 = self._tensors(batch.next_grid, batch.next_velocity)
-        a = torch.as_tensor(batch.action, dtype=torch.int64)
-        r = torch.as_tensor(batch.reward, dtype=torch.float32)
-        disc = torch.as_tensor(batch.discount, dtype=torch.float32)
-        w = torch.as_tensor(batch.weights, dtype=torch.float32)
-        allowed = (
-            None if self.shield is None else torch.from_numpy(self.shield.allowed(batch.next_grid))
-        )
+        a = self._to(np.asarray(batch.action, dtype=np.int64))
+        r = self._to(np.asarray(batch.reward, dtype=np.float32))
+        disc = self._to(np.asarray(batch.discount, dtype=np.float32))
+        w = self._to(np.asarray(batch.weights, dtype=np.float32))
+        allowed = None if self.shield is None else self._to(self.shield.allowed(batch.next_grid))
         with torch.no_grad(), self._autocast():
             q_next = self._target(s2, v2)
             chooser = self._net(s2, v2) if c.double else q_next
@@ -103,11 +127,11 @@ class DQNLearner:
         q = q_all.gather(1, a[:, None]).squeeze(1)
         td = q - y
         loss = (w * F.huber_loss(q, y, reduction="none", delta=c.huber_delta)).mean()
-        margin = torch.zeros(())
+        margin = torch.zeros((), device=self.device)
         if c.demo_weight and batch.demo.any():
             # DQfD's supervised term on the demonstrator's transitions: its action must beat every
             # other by ``demo_margin``, so the greedy policy takes it where TD alone leaves ties
-            demo = torch.as_tensor(batch.demo)
+            demo = self._to(np.asarray(batch.demo))
             lifted = q_all + c.demo_margin * (1.0 - F.one_hot(a, q_all.shape[1]).to(q_all.dtype))
             margin = (lifted.max(dim=1).values - q)[demo].sum() / len(q)
             loss = loss + c.demo_weight * margin
@@ -116,13 +140,16 @@ class DQNLearner:
         grad_norm = torch.nn.utils.clip_grad_norm_(self.net.parameters(), c.grad_clip)
         self.optim.step()
         self.updates += 1
-        loss_v = float(loss.detach())
+        # one copy to the host per update (the priorities need the TD errors): the scalars with it
+        scalars = torch.stack([loss.detach(), q.detach().mean(), grad_norm.detach(), margin.detach()])
+        host = torch.cat([scalars.float(), td.detach().abs().float()]).cpu().numpy()
+        loss_v = float(host[0])
         if not np.isfinite(loss_v):
             raise FloatingPointError(
                 f"DQN loss is {loss_v} at update {self.updates}: check rewards and the learning rate"
             )
-        return {"loss": loss_v, "q": float(q.detach().mean()), "grad_norm": float(grad_norm),
-                "margin": float(margin.detach()), "td_abs": td.detach().abs().numpy()}  # fmt: skip
+        return {"loss": loss_v, "q": float(host[1]), "grad_norm": float(host[2]),
+                "margin": float(host[3]), "td_abs": host[4:]}  # fmt: skip
 
     def sync_target(self) -> None:
         self.target.load_state_dict(self.net.state_dict())
@@ -139,15 +166,25 @@ class DQNLearner:
         self.updates = int(d["updates"])
 
     # ------------------------------------------------------------------ pieces
-    def _tensors(self, grid: np.ndarray, velocity: np.ndarray):
-        g = torch.from_numpy(np.ascontiguousarray(grid))
+    def _tensors(self, grid: np.ndarray, velocity: np.ndarray, device: torch.device | None = None):
+        device = self.device if device is None else device
+        g = self._to(np.ascontiguousarray(grid), device)
         if self._fmt is torch.channels_last:
             g = g.contiguous(memory_format=torch.channels_last)
-        return g, torch.as_tensor(velocity, dtype=torch.float32)
+        return g, self._to(np.asarray(velocity, dtype=np.float32), device)
 
-    def _autocast(self):
+    def _to(self, array: np.ndarray, device: torch.device | None = None) -> torch.Tensor:
+        """A host array on ``device`` (the learner's): through pinned memory, without waiting, to a
+        GPU; as a view of the array on the CPU."""
+        device = self.device if device is None else device
+        t = torch.from_numpy(array)
+        if device.type == "cpu":
+            return t
+        return t.pin_memory().to(device, non_blocking=True)
+
+    def _autocast(self, device: torch.device | None = None):
         if self.speed.bf16:
-            return torch.autocast("cpu", dtype=torch.bfloat16)
+            return torch.autocast((self.device if device is None else device).type, dtype=torch.bfloat16)
         return nullcontext()
 
 
