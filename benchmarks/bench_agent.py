@@ -42,8 +42,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
-import json
 import dataclasses
+import json
 import os
 import platform
 import subprocess
@@ -422,9 +422,7 @@ class GridVelocityObs(gym.ObservationWrapper):
 
 def make_sb3_env(maps: str, max_steps: int | None = None) -> gym.Env:
     import fireugv  # noqa: F401  (registers FireUGV-v0 in a fresh worker)
-    from fireugv.config import EnvConfig
-
-    from fireugv.config import TrainConfig
+    from fireugv.config import EnvConfig, TrainConfig
 
     # the env of our training runs: the training camera period (``train.camera_period``)
     cfg = EnvConfig(camera_period=TrainConfig().camera_period)

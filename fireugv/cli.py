@@ -141,7 +141,8 @@ def cmd_train(args) -> int:
     from .train import Trainer, load_run_config
 
     overrides = {"train": {k: v for k, v in (("steps", args.steps), ("seed", args.seed),
-                 ("n_envs", args.n_envs), ("eval_every", args.eval_every)) if v is not None}}  # fmt: skip
+                 ("n_envs", args.n_envs), ("eval_every", args.eval_every), ("executor", args.executor),
+                 ("actors", args.actors), ("ray_address", args.address)) if v is not None}}  # fmt: skip
     if args.device is not None:
         overrides["learner"] = {"device": args.device}
     cfg = load_run_config(args.config, overrides)
@@ -283,6 +284,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--device", help="where the learner trains: cpu (default), cuda, cuda:N, or auto "
                    "(CUDA when torch sees a GPU); the envs always run on the CPU cores")  # fmt: skip
+    p.add_argument("--executor", choices=["local", "ray"],
+                   help="where the envs run: local worker processes (default) or Ray actors")  # fmt: skip
+    p.add_argument("--actors", type=int, help="--executor ray: Ray actors the envs are split over "
+                   "(default one per env; --n-envs sets the envs)")  # fmt: skip
+    p.add_argument("--address", help="--executor ray: the cluster (HEAD:6379; default a local Ray)")
     p.set_defaults(fn=cmd_train)
 
     p = sub.add_parser(

@@ -41,7 +41,15 @@ def split(n_envs: int, n_workers: int) -> list[range]:
     return out
 
 
-class Collectors(VectorEnv):
+class SplitVectorEnv(VectorEnv):
+    """A vector env whose steps are sent (``step_async``) and then gathered (``step_wait``)."""
+
+    def step(self, actions):
+        self.step_async(actions)
+        return self.step_wait()
+
+
+class Collectors(SplitVectorEnv):
     """``n_envs`` envs from ``make_env`` (a picklable callable) in ``n_workers`` processes."""
 
     def __init__(self, make_env: Callable, n_envs: int, n_workers: int):
@@ -96,20 +104,9 @@ class Collectors(VectorEnv):
         self._waiting = True
 
     def step_wait(self):
-        rewards = np.zeros(self.num_envs, dtype=np.float64)
-        terms = np.zeros(self.num_envs, dtype=bool)
-        truncs = np.zeros(self.num_envs, dtype=bool)
-        infos = {}
-        for pipe, r in zip(self._pipes, self.ranges):
-            for i, (rew, te, tr, info) in zip(r, self._receive(pipe)):
-                rewards[i], terms[i], truncs[i] = rew, te, tr
-                infos = self._add_info(infos, info, i)
+        outs = [self._receive(pipe) for pipe in self._pipes]
         self._waiting = False
-        return self._copy(), rewards, terms, truncs, infos
-
-    def step(self, actions):
-        self.step_async(actions)
-        return self.step_wait()
+        return (self._copy(), *gather(self, self.ranges, outs))
 
     def close(self, terminate: bool = False, **kwargs) -> None:
         if self.closed:
@@ -143,6 +140,19 @@ class Collectors(VectorEnv):
         return data
 
 
+def gather(venv: VectorEnv, ranges: list[range], outs: list[list[tuple]]):
+    """(rewards, terminated, truncated, infos) of a vector step from each group's
+    ``EnvGroup.step`` tuples, the infos in Gymnasium's vector form."""
+    n = venv.num_envs
+    rewards, terms, truncs = np.zeros(n, dtype=np.float64), np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    infos = {}
+    for r, out in zip(ranges, outs):
+        for i, (rew, te, tr, info) in zip(r, out):
+            rewards[i], terms[i], truncs[i] = rew, te, tr
+            infos = venv._add_info(infos, info, i)
+    return rewards, terms, truncs, infos
+
+
 def _seeds(seed, n: int) -> list:
     if seed is None:
         return [None] * n
@@ -153,40 +163,65 @@ def _seeds(seed, n: int) -> list:
     return list(seed)
 
 
-def _work(pipe, make_env: Callable, envs_range: range, shared: dict) -> None:
-    """A worker: its envs, stepped in turn; observations into the shared arrays' rows."""
-    obs_out = {k: np.frombuffer(raw, dtype=dt).reshape(shape) for k, (raw, shape, dt) in shared.items()}
-    envs, rows = [], list(envs_range)
-    try:
-        envs = [make_env() for _ in rows]
-        needs_reset = [False] * len(envs)
+class EnvGroup:
+    """A worker's envs, stepped in turn with next-step autoreset (the step after an episode's end
+    resets that env, the action ignored, reward 0): what a ``Collectors`` process or a
+    ``RayCollectors`` actor holds."""
 
-        def put(row: int, obs: dict) -> None:
-            for k, v in obs.items():
+    def __init__(self, make_env: Callable, n: int):
+        self.envs = [make_env() for _ in range(n)]
+        self.needs_reset = [False] * n
+
+    def reset(self, seeds: list, options=None) -> tuple[list[dict], list[dict]]:
+        """Each env reset with its seed: (observations, infos)."""
+        obs, infos = [], []
+        for j, (env, s) in enumerate(zip(self.envs, seeds)):
+            o, info = env.reset(seed=s, options=options)
+            self.needs_reset[j] = False
+            obs.append(o)
+            infos.append(info)
+        return obs, infos
+
+    def step(self, actions) -> tuple[list[dict], list[tuple]]:
+        """Each env stepped (or reset): (observations, (reward, terminated, truncated, info) each)."""
+        obs, out = [], []
+        for j, (env, a) in enumerate(zip(self.envs, actions)):
+            if self.needs_reset[j]:
+                o, info = env.reset()
+                rew, te, tr = 0.0, False, False
+            else:
+                o, rew, te, tr, info = env.step(a)
+            self.needs_reset[j] = bool(te or tr)
+            obs.append(o)
+            out.append((float(rew), bool(te), bool(tr), info))
+        return obs, out
+
+    def close(self) -> None:
+        for env in self.envs:
+            env.close()
+
+
+def _work(pipe, make_env: Callable, envs_range: range, shared: dict) -> None:
+    """A worker: its envs (``EnvGroup``); observations into the shared arrays' rows."""
+    obs_out = {k: np.frombuffer(raw, dtype=dt).reshape(shape) for k, (raw, shape, dt) in shared.items()}
+    rows, group = list(envs_range), None
+
+    def put(obs: list[dict]) -> None:
+        for row, o in zip(rows, obs):
+            for k, v in o.items():
                 obs_out[k][row] = v
 
+    try:
+        group = EnvGroup(make_env, len(rows))
         while True:
             cmd, data = pipe.recv()
             if cmd == "reset":
-                seeds, options = data
-                infos = []
-                for j, (env, s) in enumerate(zip(envs, seeds)):
-                    obs, info = env.reset(seed=s, options=options)
-                    put(rows[j], obs)
-                    needs_reset[j] = False
-                    infos.append(info)
+                obs, infos = group.reset(*data)
+                put(obs)
                 pipe.send(("ok", infos))
             elif cmd == "step":
-                out = []
-                for j, (env, a) in enumerate(zip(envs, data)):
-                    if needs_reset[j]:  # next-step autoreset: this step is the reset
-                        obs, info = env.reset()
-                        rew, te, tr = 0.0, False, False
-                    else:
-                        obs, rew, te, tr, info = env.step(a)
-                    needs_reset[j] = bool(te or tr)
-                    put(rows[j], obs)
-                    out.append((float(rew), bool(te), bool(tr), info))
+                obs, out = group.step(data)
+                put(obs)
                 pipe.send(("ok", out))
             elif cmd == "close":
                 break
@@ -198,6 +233,6 @@ def _work(pipe, make_env: Callable, envs_range: range, shared: dict) -> None:
         except (BrokenPipeError, OSError):
             pass
     finally:
-        for env in envs:
-            env.close()
+        if group is not None:
+            group.close()
         pipe.close()

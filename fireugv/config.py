@@ -609,12 +609,19 @@ class TrainConfig:
     """the learner trains in a thread beside the collecting loop (``fireugv.learner_thread``: at
     most 4 updates behind, the same replay ratio); False: in lockstep between starting a vector
     step and collecting it, which makes a run bit-for-bit reproducible"""
+    executor: str = "local"
+    """where the envs run: ``local`` (worker processes on this machine, ``collectors``) or ``ray``
+    (Ray actors, ``fireugv.ray_collectors``: ``actors`` of them on the cluster at ``ray_address``)"""
+    actors: int = 0
+    """[-] ``executor: ray``: Ray actors the envs are split over (0: one per env)"""
+    ray_address: str = ""
+    """``executor: ray``: the cluster's address (``HEAD:6379``; empty: a local Ray)"""
     collectors: int = 0
     """[-] worker processes the envs are split over, each stepping its envs in turn (0: one per env,
     at most one per core; a single env then steps in the main process). The split changes only the
-    speed: the same seeds give the same transitions. On 2 cores with the learner thread, a worker
-    per env ran the main config at 147-154 steps/s against 136-137 for one collecting process
-    (``results/bench_agent.md``)"""
+    speed: the same seeds give the same transitions. On 2 cores with the learner thread, one
+    process per env and one for both trade places from run to run (147-154 against 136-137 steps/s
+    in one profile, 117-122 against 102-131 in another: ``fireugv bench agent``)"""
     learning_starts: int = 5_000
     """[env steps] random-policy warm-up before the first gradient step"""
     train_freq: int = 4

@@ -51,7 +51,8 @@ from .errors import ConfigError, FireUGVError
 NO_SCORE = (-1.0, -1.0, -math.inf)  # (extinguishing, navigation, return) before any evaluation
 # fields that may differ between a checkpoint's config and the one a run resumes with
 RESUMABLE = {"train.steps", "train.log_every", "train.eval_every", "train.eval_episodes",
-             "train.checkpoint_every", "train.collectors", "train.overlap", "learner.bf16", "learner.channels_last",
+             "train.checkpoint_every", "train.collectors", "train.overlap", "train.executor",
+             "train.actors", "train.ray_address", "learner.bf16", "learner.channels_last",
              "learner.compile", "learner.threads", "learner.device"}  # fmt: skip
 
 
@@ -141,6 +142,11 @@ def make_envs(cfg: RunConfig, n: int, collectors: int | None = None):
     from .collectors import Collectors
 
     make = functools.partial(training_env, cfg, n)
+    t = cfg.train
+    if t.executor == "ray":
+        from .ray_collectors import RayCollectors
+
+        return RayCollectors(make, n, min(t.actors or n, n), t.ray_address or None)
     w = collector_count(cfg) if collectors is None else collectors
     if w == 0:
         return SyncVectorEnv([make] * n, autoreset_mode=AutoresetMode.NEXT_STEP)
@@ -194,6 +200,10 @@ class Trainer:
     @staticmethod
     def _validate(cfg: RunConfig) -> None:
         t, d = cfg.train, cfg.dqn
+        if t.executor not in ("local", "ray"):
+            raise ConfigError(f"train.executor: expected local or ray, got {t.executor!r}")
+        if t.executor == "local" and (t.actors or t.ray_address):
+            raise ConfigError("train.actors / train.ray_address: only with train.executor ray")
         if cfg.replay.kind not in ("per", "uniform"):
             raise ConfigError(f"replay.kind: expected per or uniform, got {cfg.replay.kind!r}")
         for name, v in (("train.steps", t.steps), ("train.n_envs", t.n_envs),

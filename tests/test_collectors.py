@@ -8,6 +8,7 @@ import functools
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import ROOT
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 import fireugv  # noqa: F401
@@ -15,7 +16,7 @@ from fireugv.collectors import Collectors, split
 from fireugv.config import EnvConfig, override
 from fireugv.errors import FireUGVError
 
-MAP = "maps/train/corridor_a.yaml"
+MAP = str(ROOT / "maps" / "train" / "corridor_a.yaml")
 
 
 def small_env():
@@ -79,3 +80,23 @@ def test_an_error_in_a_worker_surfaces_with_its_traceback():
             envs.step(np.array([9, 9]))
     finally:
         envs.close()
+
+
+def test_ray_actors_give_the_transitions_of_in_process_envs():
+    ray = pytest.importorskip("ray")
+    from fireugv.env import FireUGVEnv
+    from fireugv.ray_collectors import RayCollectors
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:  # a factory Ray's workers can import (this test module is not on their path)
+        cfg = override(EnvConfig(), {"max_steps": 6, "mapping": {"pose": "ground_truth"}})
+        make = functools.partial(FireUGVEnv, maps=MAP, config=cfg)
+        ref = rollout(SyncVectorEnv([make] * 3, autoreset_mode=AutoresetMode.NEXT_STEP), 8)
+        got = rollout(RayCollectors(make, 3, 2), 8)
+        for (o1, r1, *_), (o2, r2, *_) in zip(ref, got):
+            for k in o1:
+                np.testing.assert_array_equal(o1[k], o2[k])
+            if r1 is not None:
+                np.testing.assert_array_equal(r1, r2)
+    finally:
+        ray.shutdown()

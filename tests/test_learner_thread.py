@@ -5,10 +5,8 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
 import pytest
 import torch
-
 from test_dqn import _batch
 
 from fireugv.agent.dqn import DQNLearner
@@ -36,8 +34,8 @@ def test_queued_updates_are_the_loops_updates_in_order():
         ref_replay.update_priorities(batch.indices, info["td_abs"])
         if step == 104:
             ref_learner.sync_target()
-    l, replay = learner(), filled_replay()
-    bg = LearnerThread(l, replay, 8, max_lag=2)
+    lrn, replay = learner(), filled_replay()
+    bg = LearnerThread(lrn, replay, 8, max_lag=2)
     try:
         bg.submit(2, 100)  # two updates due at once
         bg.submit(1, 104)
@@ -45,11 +43,11 @@ def test_queued_updates_are_the_loops_updates_in_order():
         bg.submit(1, 108)
         bg.submit(1, 112)
         bg.drain()
-        assert l.updates == ref_learner.updates == 5 and bg.updates == 5
-        assert same_weights(l.net, ref_learner.net) and same_weights(l.target, ref_learner.target)
+        assert lrn.updates == ref_learner.updates == 5 and bg.updates == 5
+        assert same_weights(lrn.net, ref_learner.net) and same_weights(lrn.target, ref_learner.target)
         assert len(bg.take_stats()) == 5 and bg.take_stats() == []
         # after a drain the acting copy holds the trained weights, on the CPU
-        assert same_weights(bg.actor, l.net)
+        assert same_weights(bg.actor, lrn.net)
         assert next(bg.actor.parameters()).device.type == "cpu"
         assert not any(p.requires_grad for p in bg.actor.parameters())
     finally:
@@ -57,13 +55,13 @@ def test_queued_updates_are_the_loops_updates_in_order():
 
 
 def test_an_error_in_the_thread_is_raised_in_the_loop():
-    l, replay = learner(), filled_replay()
+    lrn, replay = learner(), filled_replay()
 
     def broken(batch):
         raise RuntimeError("learner broke")
 
-    l.update = broken
-    bg = LearnerThread(l, replay, 8)
+    lrn.update = broken
+    bg = LearnerThread(lrn, replay, 8)
     try:
         bg.submit(1, 100)
         with pytest.raises(RuntimeError, match="learner broke"):
@@ -78,16 +76,16 @@ def test_submit_waits_while_max_lag_updates_are_pending():
     """The replay ratio: the queue never holds more than max_lag updates."""
     import threading
 
-    l, replay = learner(), filled_replay()
+    lrn, replay = learner(), filled_replay()
     gate, seen = threading.Event(), []
-    real = l.update
+    real = lrn.update
 
     def slow(batch):
         gate.wait(10)
         return real(batch)
 
-    l.update = slow
-    bg = LearnerThread(l, replay, 8, max_lag=2)
+    lrn.update = slow
+    bg = LearnerThread(lrn, replay, 8, max_lag=2)
     try:
         bg.submit(2, 100)
         t = threading.Thread(target=lambda: seen.append(bg.submit(1, 104)))
@@ -98,7 +96,7 @@ def test_submit_waits_while_max_lag_updates_are_pending():
         t.join(10)
         assert not t.is_alive() and seen[0] > 0.2
         bg.drain()
-        assert l.updates == 3
+        assert lrn.updates == 3
     finally:
         gate.set()
         bg.close()

@@ -211,7 +211,10 @@ def test_dqn_learns_the_tiny_task_better_than_random(tiny, tmp_path):
     spraying long enough to put the fire out takes longer than a test's budget."""
     from fireugv.evaluate import evaluate
 
-    cfg = override(tiny_config(tiny, steps=1500, learning_starts=200, train_freq=2, checkpoint_every=1500),
+    # lockstep (``train.overlap: false``): the same run every time, so the bar below is no coin toss;
+    # the learner thread runs the same updates (tests/test_learner_thread.py)
+    cfg = override(tiny_config(tiny, steps=1500, learning_starts=200, train_freq=2, checkpoint_every=1500,
+                               overlap=False),
                    {"dqn": {"eps_steps": 1000, "lr": 5e-4, "target_update": 200, "batch_size": 32}})  # fmt: skip
     out = tmp_path / "run"
     Trainer(cfg, out, progress=False).run()
@@ -290,8 +293,10 @@ def test_a_run_with_demonstrations_stores_the_experts_driving(tiny, tmp_path):
     import gymnasium as gym
 
     from fireugv.agent.heuristic import make_heuristic
+    from fireugv.train import training_env_config
 
-    env, expert, own = gym.make("FireUGV-v0", maps=tiny, config=cfg.env), make_heuristic(), []
+    env = gym.make("FireUGV-v0", maps=tiny, config=training_env_config(cfg))  # the training env's
+    expert, own = make_heuristic(), []
     obs, _ = env.reset(seed=0)
     expert.reset()
     for _ in range(cfg.env.max_steps):
@@ -353,3 +358,27 @@ def test_lockstep_runs_are_reproducible_and_every_layout_logs_its_profile(tiny, 
         assert ck["learner"]["updates"] >= int(log[-1]["updates"])  # drained before saving
         if name == "thread":  # the same replay ratio: every update due was run
             assert ck["learner"]["updates"] == locked["learner"]["updates"]
+
+
+def test_the_ray_trainer_trains_checkpoints_and_resumes(tiny, tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        out = tmp_path / "run"
+        cfg = tiny_config(tiny, steps=120, n_envs=2, executor="ray", actors=2)
+        assert Trainer(cfg, out, progress=False).run()["step"] >= 120
+        first = load_checkpoint(out / "checkpoints" / "last.pt")
+        more = tiny_config(tiny, steps=200, n_envs=2, executor="ray", actors=2)
+        assert Trainer(more, out, resume=True, progress=False).run()["step"] >= 200
+        last = load_checkpoint(out / "checkpoints" / "last.pt")
+        assert last["learner"]["updates"] > first["learner"]["updates"] and last["restarts"] == 1
+        assert [int(r["step"]) for r in rows(out / "train.csv")][-1] >= 200
+    finally:
+        ray.shutdown()
+
+
+def test_executor_settings_are_checked(tiny, tmp_path):
+    with pytest.raises(ConfigError, match="expected local or ray"):
+        Trainer(tiny_config(tiny, executor="spark"), tmp_path / "a")
+    with pytest.raises(ConfigError, match="only with train.executor ray"):
+        Trainer(tiny_config(tiny, actors=2), tmp_path / "b")
