@@ -771,6 +771,13 @@ def table(res: dict) -> str:
         ]
     if "sb3" in res:
         lines += _table_sb3(res) + [""]
+    full = ROOT / "results" / "train_300k" / "time.txt"  # ``experiments/train_300k.py``'s run
+    if full.is_file():
+        wall = [x.split(": ", 1)[1] for x in full.read_text().splitlines() if "Elapsed" in x]
+        lines += ["## A full run", "",
+                  f"A 300k-step run of `configs/main.yaml` took {wall[0] if wall else '?'} (h:mm:ss or m:ss) from "
+                  "`fireugv train` to its final checkpoint, 12 periodic evaluations included "
+                  "(`results/train_300k/`).", ""]  # fmt: skip
     return "\n".join(lines)
 
 
