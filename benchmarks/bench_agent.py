@@ -364,8 +364,8 @@ def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: 
     Trainer(cfg, out, progress=False, command="bench_agent profile").run()
     wall = time.perf_counter() - t0
     with open(out / "train.csv") as fh:
-        rows = [r for r in csv.DictReader(fh) if int(r["step"]) > learning_starts + log_every]
-    rows = rows or list(csv.DictReader(open(out / "train.csv")))[-1:]
+        logged = list(csv.DictReader(fh))
+    rows = [r for r in logged if int(r["step"]) > learning_starts + log_every] or logged[-1:]
     mean = lambda k: float(np.mean([float(r[k]) for r in rows]))  # noqa: E731
     sps = len(rows) / sum(1.0 / float(r["steps_per_s"]) for r in rows)  # equal windows: harmonic
     wall_ms, env_ms, t = 1e3 / sps, mean("env_ms"), cfg.train

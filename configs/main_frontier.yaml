@@ -1,4 +1,4 @@
-# Session 8's candidate for the search half of the failure (measured: no better; results/policy_trace): main_maxheat.yaml
+# Candidate for the search half of the failure (measured: no better; results/policy_trace): main_maxheat.yaml
 # (a fire first seen keeps its full heat in the crop) plus the way to the nearest floor still to
 # search marked on the heat crop's border (observation.border_search, fireugv.mapping.frontier).
 # With main_maxheat, seed 0 reached and put out every fire its heat grid held in 15 maps/val

@@ -1,4 +1,4 @@
-# Session 7's candidate (not yet the main config): main.yaml with a heat crop that keeps a fire first
+# Candidate (results/dev_runs/main_maxheat_s0): main.yaml with a heat crop that keeps a fire first
 # seen at full heat. With main.yaml's bilinear crop (0.125 m pixels over the 0.1 m heat grid) a fire
 # first held in the heat grid is 0-3 of the crop's 4096 pixels at A*'s fire threshold, and the DQN
 # reached 1 of the 5 fires its heat grid held on 15 maps/val episodes, where A* reached 9 of 10

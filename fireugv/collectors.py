@@ -44,6 +44,18 @@ def split(n_envs: int, n_workers: int) -> list[range]:
 class SplitVectorEnv(VectorEnv):
     """A vector env whose steps are sent (``step_async``) and then gathered (``step_wait``)."""
 
+    def _spaces(self, make_env: Callable, n_envs: int) -> None:
+        """Spaces and metadata of ``n_envs`` envs from ``make_env``, from one built here and closed
+        (a check too that the env builds)."""
+        probe = make_env()
+        self.num_envs = n_envs
+        self.single_observation_space = probe.observation_space
+        self.single_action_space = probe.action_space
+        self.metadata = dict(probe.metadata, autoreset_mode="NextStep")
+        probe.close()
+        self.observation_space = batch_space(self.single_observation_space, n_envs)
+        self.action_space = batch_space(self.single_action_space, n_envs)
+
     def step(self, actions):
         self.step_async(actions)
         return self.step_wait()
@@ -53,19 +65,12 @@ class Collectors(SplitVectorEnv):
     """``n_envs`` envs from ``make_env`` (a picklable callable) in ``n_workers`` processes."""
 
     def __init__(self, make_env: Callable, n_envs: int, n_workers: int):
-        self.num_envs = n_envs
         self.ranges = split(n_envs, n_workers)
-        probe = make_env()  # the spaces (and a check that the env builds here)
-        self.single_observation_space = probe.observation_space
-        self.single_action_space = probe.action_space
-        self.metadata = dict(probe.metadata, autoreset_mode="NextStep")
-        probe.close()
+        self._spaces(make_env, n_envs)
         if not isinstance(self.single_observation_space, spaces.Dict) or not all(
             isinstance(s, spaces.Box) for s in self.single_observation_space.spaces.values()
         ):
             raise FireUGVError("Collectors: expected a Dict observation space of Box spaces")
-        self.observation_space = batch_space(self.single_observation_space, n_envs)
-        self.action_space = batch_space(self.single_action_space, n_envs)
         ctx = mp.get_context("spawn")
         self._shared = {}  # key -> (raw shared buffer, shape, dtype) of the batched observation
         for key, box in self.single_observation_space.spaces.items():

@@ -85,6 +85,12 @@ class LearnerThread:
             out, self.stats = self.stats, []
         return out
 
+    def take_busy_s(self) -> float:
+        """[s] spent in updates since the last call."""
+        with self._cv:
+            out, self.busy_s = self.busy_s, 0.0
+        return out
+
     def close(self) -> None:
         with self._cv:
             self._queue.clear()

@@ -22,7 +22,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from gymnasium.vector.utils import batch_space
 
 from .collectors import EnvGroup, SplitVectorEnv, _seeds, gather, split
 from .errors import FireUGVError
@@ -60,14 +59,8 @@ class RayCollectors(SplitVectorEnv):
         ray = self.ray = _import_ray()
         if not ray.is_initialized():
             ray.init(address=address or None, include_dashboard=False, log_to_driver=False)
-        self.num_envs, self.ranges = n_envs, split(n_envs, n_actors)
-        probe = make_env()
-        self.single_observation_space = probe.observation_space
-        self.single_action_space = probe.action_space
-        self.metadata = dict(probe.metadata, autoreset_mode="NextStep")
-        probe.close()
-        self.observation_space = batch_space(self.single_observation_space, n_envs)
-        self.action_space = batch_space(self.single_action_space, n_envs)
+        self.ranges = split(n_envs, n_actors)
+        self._spaces(make_env, n_envs)
         actor = ray.remote(num_cpus=1)(_EnvActor)
         self._actors = [actor.remote(make_env, len(r)) for r in self.ranges]
         self._refs = None

@@ -4,7 +4,7 @@ A ``fireugv train`` run folder holds ``checkpoints/`` (the learner, its optimize
 over 400 MB at the paper's 50k capacity), which stays out of git; on a machine where each session
 starts from a fresh clone the run is gone with it. ``keep(run, dest)`` copies what the experiment
 scripts read from a finished run (its config, logs, learning curve and ``best.pt``, the policy its
-periodic evaluation on maps/val chose) and writes ``record.json`` with the steps it was trained to
+periodic evaluation on maps/val chose, its weights in half precision) and writes ``record.json`` with the steps it was trained to
 and its budget, so that ``experiments/main_result.py`` and ``ship_policy.py`` read it like the run.
 """
 
@@ -40,6 +40,18 @@ def trained_steps(folder: str | Path) -> tuple[int, int] | None:
     return None
 
 
+def half_precision(src: str | Path, dest: str | Path) -> None:
+    """The policy file ``src`` with its network's floating-point weights in float16, at ``dest``
+    (half the bytes; loading casts them back to the network's float32)."""
+    import torch
+
+    from .train import atomic_save
+
+    ck = torch.load(src, map_location="cpu", weights_only=True)
+    ck["net"] = {k: v.half() if v.is_floating_point() else v for k, v in ck["net"].items()}
+    atomic_save(ck, Path(dest))
+
+
 def keep(run: str | Path, dest: str | Path) -> Path:
     """Copy the finished run folder ``run`` to ``dest`` without its checkpoints; returns ``dest``.
 
@@ -63,7 +75,9 @@ def keep(run: str | Path, dest: str | Path) -> Path:
                                "overwriting it")  # fmt: skip
     dest.mkdir(parents=True, exist_ok=True)
     for name in KEPT:
-        if (run / name).is_file():
+        if name == "best.pt":
+            half_precision(run / name, dest / name)
+        elif (run / name).is_file():
             shutil.copy2(run / name, dest / name)
     (dest / RECORD).write_text(
         json.dumps({"step": step, "budget": budget, "from": str(run), "kept": list(KEPT)}, indent=1)

@@ -131,10 +131,10 @@ def collector_count(cfg: RunConfig) -> int:
     return max(1, min(t.n_envs, usable_cores()))
 
 
-def make_envs(cfg: RunConfig, n: int, collectors: int | None = None):
-    """``n`` training envs as one vector env (next-step autoreset): spread over ``collectors``
-    worker processes (``fireugv.collectors``; default ``collector_count(cfg)``), or in-process
-    for 0."""
+def make_envs(cfg: RunConfig, n: int):
+    """``n`` training envs as one vector env (next-step autoreset): Ray actors (``train.executor:
+    ray``), or ``collector_count(cfg)`` worker processes (``fireugv.collectors``), in-process for
+    0."""
     import functools
 
     from gymnasium.vector import AutoresetMode, SyncVectorEnv
@@ -147,7 +147,7 @@ def make_envs(cfg: RunConfig, n: int, collectors: int | None = None):
         from .ray_collectors import RayCollectors
 
         return RayCollectors(make, n, min(t.actors or n, n), t.ray_address or None)
-    w = collector_count(cfg) if collectors is None else collectors
+    w = collector_count(cfg)
     if w == 0:
         return SyncVectorEnv([make] * n, autoreset_mode=AutoresetMode.NEXT_STEP)
     return Collectors(make, n, w)
@@ -352,7 +352,6 @@ class Trainer:
             from .learner_thread import LearnerThread
 
             bg = LearnerThread(self.learner, self.replay, c.dqn.batch_size)
-        self._bg = bg
         marks = {k: self.step // v if v else 0 for k, v in (("log", t.log_every), ("eval", t.eval_every),
                  ("ckpt", t.checkpoint_every), ("target", c.dqn.target_update))}  # fmt: skip
         try:
@@ -417,7 +416,7 @@ class Trainer:
                 if self._crossed(marks, "log", t.log_every):
                     if bg is not None:
                         stats += bg.take_stats()
-                        clock.seconds["learn"], bg.busy_s = bg.busy_s, 0.0
+                        clock.seconds["learn"] = bg.take_busy_s()
                     row = self._log_row(eps, stats, (self.step - s0) / (time.perf_counter() - t0))
                     logs.write(row | clock.row())
                     stats, t0, s0 = [], time.perf_counter(), self.step
