@@ -90,7 +90,9 @@ def run_episode(job: dict) -> dict:
             actions, first_obs = taken, heats
         else:
             n = min(len(first_obs), len(heats))
-            diffs = [float(np.abs(first_obs[i].astype(np.int16) - heats[i]).mean()) for i in range(n)]
+            diffs = [
+                float(np.abs(first_obs[i].astype(np.int16) - heats[i]).mean()) for i in range(n)
+            ]
         out[str(period)] = {"detected": witness.detected.tolist(), "false_area_m2": float(np.mean(false_area)),
                             "obs_diff": float(np.mean(diffs)) if diffs else 0.0}  # fmt: skip
     return {"set": job["set"], "seed": job["seed"], "map": names[job["episode"] % len(names)],
@@ -149,7 +151,9 @@ def run(sets=("train", "val"), episodes=(20, 12), periods=(1, 2), out=ROOT / "re
     summary = {s: summarize([e for e in eps if e["set"] == s], periods) for s in counts}
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "camera_period.json").write_text(json.dumps({"summary": summary, "episodes": eps}, indent=1))
+    (out / "camera_period.json").write_text(
+        json.dumps({"summary": summary, "episodes": eps}, indent=1)
+    )
     text = table(summary, counts, periods)
     (out / "README.md").write_text(text + "\n")
     print(text)

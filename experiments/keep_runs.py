@@ -4,7 +4,7 @@
 
 A run's checkpoints (the learner and its replay, over 400 MB) stay out of git, so on machines where
 each session starts from a fresh clone a run lasts one session. This copies each finished run's
-config, logs, learning curve and ``best.pt`` (about 5 MB; ``fireugv.runrecord``) to
+config, logs, learning curve and ``best.pt`` (about 5 MB; ``lab.keep``) to
 ``--to/<grid folder name>/<run>/``, which ``main_result.py --grid`` and ``ship_policy.py --grid``
 read like the run folder, so seeds trained in different sessions add up. Runs short of their budget
 are listed and left alone (they resume from their checkpoints while those last).
@@ -17,7 +17,9 @@ import sys
 from pathlib import Path
 
 from fireugv.errors import FireUGVError
-from fireugv.runrecord import keep
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # lab
+from lab import keep  # noqa: E402
 
 
 def main() -> int:

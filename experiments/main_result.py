@@ -46,7 +46,9 @@ from fireugv.config import EnvConfig, to_dict
 from fireugv.env import with_options
 from fireugv.evaluate import PROTOCOL, compare, evaluate, summarize, summarize_per_map
 from fireugv.report import seed_curves
-from fireugv.runrecord import trained_steps
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # lab
+from lab import trained_steps  # noqa: E402
 
 SHIPPED = "models/fireugv_dqn.pt"
 ABLATIONS = {"no_per": "uniform replay (no PER)", "no_fusion": "RGB only (no thermal fusion)",
@@ -109,7 +111,9 @@ def _sha(path: str) -> str:
 
         cfg = policy_config(path)
         h = hashlib.sha256(json.dumps(cfg, sort_keys=True).encode())
-        used = (frontier_baseline,) if cfg["search"] == "frontier" else (heuristic, viewpoints, oracle)
+        used = (
+            (frontier_baseline,) if cfg["search"] == "frontier" else (heuristic, viewpoints, oracle)
+        )
         for m in (astar, failures, *used):  # the code the policy runs, and its failure stages
             h.update(Path(m.__file__).read_bytes())
         return f"{path}:" + h.hexdigest()
@@ -246,7 +250,9 @@ def main() -> int:
     out, ev = Path(args.out), Path(args.out) / "main"
     conditions = {"map_default": {}, **{k: v[0] for k, v in ROBUSTNESS.items()}}
 
-    def astar_in(name: str, cfg, policy: str = "astar") -> list[dict]:  # a heuristic in one env, once
+    def astar_in(
+        name: str, cfg, policy: str = "astar"
+    ) -> list[dict]:  # a heuristic in one env, once
         _, by = cached_evaluate([policy], args.maps, args.episodes, ev / name, cfg, args.workers)
         return by[policy]
 

@@ -29,7 +29,9 @@ import yaml
 
 from fireugv.agent.policy import load_checkpoint
 from fireugv.evaluate import evaluate
-from fireugv.sim.mapfile import held_out
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # lab
+from lab import held_out  # noqa: E402
 
 VAL_SEED = 200_000
 POLICY_KEYS = ("format", "net", "config", "step", "version", "commit", "eval")

@@ -139,7 +139,11 @@ def test_wall_clock_counts_while_a_run_trains_so_a_killed_session_keeps_its_time
     assert sorted(p.name for p in run.iterdir()) == ["ablate.json"]  # no temporary file left
     with ablate.WallClock(tmp_path / "fresh", every_s=60) as fresh:
         pass
-    assert fresh.base == 0.0 and fresh.total > 0 and ablate.wall_time(tmp_path / "fresh") == fresh.total
+    assert (
+        fresh.base == 0.0
+        and fresh.total > 0
+        and ablate.wall_time(tmp_path / "fresh") == fresh.total
+    )
 
 
 def test_a_run_that_ended_a_vector_step_past_its_budget_is_finished(tiny_maps, tmp_path, capsys):

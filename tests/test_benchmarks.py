@@ -143,7 +143,9 @@ def test_bench_agent_sb3_side(tmp_path):
 def test_bench_searcher_runs_small(tmp_path):
     import bench_searcher
 
-    res = bench_searcher.run(maps=str(ROOT / "maps" / "val" / "z_corridor_a.yaml"), episodes=1, steps=6)
+    res = bench_searcher.run(
+        maps=str(ROOT / "maps" / "val" / "z_corridor_a.yaml"), episodes=1, steps=6
+    )
     for p in bench_searcher.POLICIES:
         r = res["policies"][p]
         assert r["steps"] == 6 and r["act_ms_p99"] >= r["act_ms_median"] >= 0.0
@@ -156,7 +158,9 @@ def test_bench_agent_profiles_each_layout_and_device_check_reports_the_cpu(tmp_p
 
     import bench_agent
 
-    res = bench_agent.run(parts=("profile",), profile_steps=160, profile_learning_starts=60, profile_rounds=1)
+    res = bench_agent.run(
+        parts=("profile",), profile_steps=160, profile_learning_starts=60, profile_rounds=1
+    )
     assert set(res["profile"]) == set(bench_agent.LAYOUTS)
     for r in res["profile"].values():
         assert r["steps_per_s"] > 0 and r["env_ms"] > 0 and r["learn_ms_per_update"] > 0

@@ -8,6 +8,7 @@ import math
 import runpy
 import sys
 
+import numpy as np
 import pytest
 import yaml
 from conftest import ROOT
@@ -154,11 +155,21 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     assert "old" not in report and "A* baseline" in report and report.endswith("prose\n")
     # today's code gives a stored evaluation's episodes; a changed outcome is named
     stored = out / "main" / "astar_map_default"
-    assert script("same_episodes.py", str(stored), "--episodes", "2", monkeypatch=monkeypatch) == 0
+    assert (
+        script(
+            "diagnostics/same_episodes.py", str(stored), "--episodes", "2", monkeypatch=monkeypatch
+        )
+        == 0
+    )
     eps = json.loads((stored / "episodes.json").read_text())
     eps[0]["steps"] += 1
     (stored / "episodes.json").write_text(json.dumps(eps))
-    assert script("same_episodes.py", str(stored), "--episodes", "2", monkeypatch=monkeypatch) == 1
+    assert (
+        script(
+            "diagnostics/same_episodes.py", str(stored), "--episodes", "2", monkeypatch=monkeypatch
+        )
+        == 1
+    )
     eps[0]["steps"] -= 1
     (stored / "episodes.json").write_text(json.dumps(eps))
     # a rerun reuses every evaluation whose inputs are unchanged
@@ -174,7 +185,10 @@ def test_a_record_keeps_only_a_finished_run_and_names_what_is_wrong(tmp_path):
     from test_train import tiny_config
 
     from fireugv.errors import FireUGVError
-    from fireugv.runrecord import keep, trained_steps
+
+    sys.path.insert(0, str(ROOT / "experiments"))
+    from lab import keep, trained_steps
+
     from fireugv.train import Trainer
 
     maps = tmp_path / "maps"
@@ -212,7 +226,7 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
 
     from fireugv.train import Trainer
 
-    mod = runpy.run_path(str(ROOT / "experiments" / "demo_agreement.py"))
+    mod = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "demo_agreement.py"))
     # the sums themselves, on a made-up set: A* FORWARD x3 (2 matched), SPRAY x1 (missed)
     r = mod["agreement"](np.array([0, 0, 0, 4]), np.array([0, 0, 1, 1]))
     assert r["agreement"] == 0.5 and r["states"] == 4
@@ -243,7 +257,7 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
     assert saved["astar"]["spray_patience"] == 0 and saved["astar"]["sight"] == 0.0
 
     # behaviour cloning: A* states collected with the wide view, cloned from them and from the replay
-    bc = runpy.run_path(str(ROOT / "experiments" / "bc_probe.py"))["main"]
+    bc = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "bc_probe.py"))["main"]
     env_preset = tmp_path / "env.yaml"
     env_preset.write_text(
         yaml.safe_dump({"env": {"max_steps": 30, "mapping": {"pose": "ground_truth"}}})
@@ -282,7 +296,7 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
 def test_bc_probe_shift_moves_each_grid_by_at_most_its_pad():
     import numpy as np
 
-    shift = runpy.run_path(str(ROOT / "experiments" / "bc_probe.py"))["shift"]
+    shift = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "bc_probe.py"))["shift"]
     g = np.arange(2 * 2 * 8 * 8, dtype=np.uint8).reshape(2, 2, 8, 8)
     rng = np.random.default_rng(0)
     assert shift(g, 0, rng) is g
@@ -295,7 +309,7 @@ def test_bc_probe_shift_moves_each_grid_by_at_most_its_pad():
 
 
 def test_policy_trace_finds_when_a_fire_was_first_held_and_how_close_the_robot_got(tmp_path):
-    mod = runpy.run_path(str(ROOT / "experiments" / "policy_trace.py"))
+    mod = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "policy_trace.py"))
     sight = mod["fire_sighting"]
     after: list = []
     # no fire burning: nothing read from the env, nothing recorded
@@ -341,7 +355,11 @@ def test_task_ceiling_and_searcher_experiments_run_small(tmp_path):
     rep = task_ceiling.run(sets=(maps,), episodes=(3,), out=tmp_path / "ceiling", workers=1,
                            max_steps=40, progress=False)  # fmt: skip
     val = rep["val"]
-    assert val["episodes"] == 3 and set(val["per_map"]) == {"cross_a", "twin_halls_a", "z_corridor_a"}
+    assert val["episodes"] == 3 and set(val["per_map"]) == {
+        "cross_a",
+        "twin_halls_a",
+        "z_corridor_a",
+    }
     assert val["path_m_median"] > 2.0, "spawns are at least min_spawn_distance from every fire"
     assert val["misses"] == 3 - round(3 * val["ext_success"])
     assert "| val / cross_a | 1 |" in (tmp_path / "ceiling" / "README.md").read_text()
@@ -350,8 +368,15 @@ def test_task_ceiling_and_searcher_experiments_run_small(tmp_path):
     rep = searcher.run(val_episodes=1, test_episodes=1, out=tmp_path / "s", workers=1, max_steps=5,
                        progress=False)  # fmt: skip
     assert set(rep) == {"val", "fires_val", "test", "fires_test"} and "oracle" in rep["test"]
-    again = searcher.run(val_episodes=1, test_episodes=1, out=tmp_path / "s", workers=1, max_steps=5,
-                         progress=False, runs=("val",))  # the others read back
+    again = searcher.run(
+        val_episodes=1,
+        test_episodes=1,
+        out=tmp_path / "s",
+        workers=1,
+        max_steps=5,
+        progress=False,
+        runs=("val",),
+    )  # the others read back
     same = json.dumps(again["test"], sort_keys=True) == json.dumps(rep["test"], sort_keys=True)
     assert same, "a run not redone is read back as it was written (NaN TTEs included)"
     assert "## val: maps/val, 1 episodes" in (tmp_path / "s" / "README.md").read_text()
@@ -373,3 +398,49 @@ def test_camera_period_experiment_replays_one_trajectory_at_each_period(tmp_path
     assert "| 2 |" in (tmp_path / "cp" / "README.md").read_text()
     with pytest.raises(SystemExit, match="maps/train and maps/val only"):
         camera_period.run(sets=("test",), episodes=(1,), out=tmp_path / "x", workers=1)
+
+
+def test_saved_demonstrations_are_each_streams_demo_rows_oldest_first_after_the_ring_wraps(
+    tmp_path,
+):
+    sys.path.insert(0, str(ROOT / "experiments" / "diagnostics"))
+    from demos import saved_demonstrations
+    from test_replay import S
+
+    from fireugv.agent.replay import make_replay
+
+    buf = make_replay("uniform", 16, 2, grid_size=S, seed=1)  # 8 rows per sub-env: wraps at 8
+    obs = {"occupancy": np.zeros((2, S, S), np.uint8), "heat": np.zeros((2, S, S), np.uint8),
+           "velocity": np.zeros((2, 2), np.float32)}  # fmt: skip
+    for i in range(13):
+        nxt = {k: v.copy() for k, v in obs.items()}
+        nxt["velocity"] = np.full((2, 2), float(i + 1), np.float32)
+        buf.add(obs, np.array([i % 5, 4 - i % 5]), np.zeros(2), nxt, np.zeros(2, bool),
+                np.zeros(2, bool), demo=np.array([True, i % 2 == 0]))  # fmt: skip
+        obs = nxt
+    buf.save(tmp_path / "r.npz")
+    s0, s1 = saved_demonstrations(tmp_path / "r.npz")
+    # sub-env 0: every step a demonstration; the ring holds steps 5..12, of which the newest is
+    # not sampleable yet (ready once the stream goes on)
+    assert s0["velocity"][:, 0].tolist() == [float(i) for i in range(5, 12)]
+    assert s0["action"].tolist() == [i % 5 for i in range(5, 12)]
+    assert s0["grid"].shape == (7, 2, S, S)
+    # sub-env 1: only its even steps
+    assert s1["velocity"][:, 0].tolist() == [6.0, 8.0, 10.0]
+    assert s1["action"].tolist() == [4 - i % 5 for i in (6, 8, 10)]
+
+
+def test_held_out_names_the_test_and_holdout_sets_only():
+    sys.path.insert(0, str(ROOT / "experiments"))
+    from lab import held_out
+
+    for p in (
+        "maps/test",
+        "maps/test/",
+        "maps/test/ring_a.yaml",
+        "../shared/holdout",
+        "/x/holdout/m.yaml",
+    ):
+        assert held_out(p), p
+    for p in ("maps/val", "maps/train", "/tmp/pytest-of-root/test_x0/maps", "maps/tests_of_mine"):
+        assert not held_out(p), p

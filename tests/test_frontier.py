@@ -110,7 +110,10 @@ def test_border_search_marks_the_exit_bearing_with_unsearched_floors_heat():
 def test_env_passes_the_heat_grids_searched_mask_to_the_border_mark():
     """FireUGV-v0 with ``border_search``: the mark is drawn from the env's own belief, and it is
     the only difference from the same observation without it."""
-    cfg = load_run_config(str(ROOT / "configs" / "main_frontier.yaml")).env
+    cfg = load_run_config(
+        str(ROOT / "configs" / "main.yaml"),
+        {"env": {"observation": {"heat_crop": "max", "border_search": True}}},
+    ).env
     assert cfg.observation.border_search
     env = gym.make("FireUGV-v0", config=cfg, maps=str(ROOT / "maps" / "train" / "hall_b.yaml"))
     u, astar = env.unwrapped, FrontierBaseline()

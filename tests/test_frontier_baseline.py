@@ -239,5 +239,7 @@ def test_parse_fields_types_each_field_and_names_the_fields_on_a_bad_one():
         "sight": 0.0, "spray_patience": 12, "commit": False}  # fmt: skip
     assert parse_fields("") == {}
     for bad in ("nope=1", "sight"):
-        with pytest.raises(ValueError, match="is not FIELD=VALUE of HeuristicConfig .*spray_patience"):
+        with pytest.raises(
+            ValueError, match="is not FIELD=VALUE of HeuristicConfig .*spray_patience"
+        ):
             parse_fields(bad)

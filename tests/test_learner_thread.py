@@ -23,7 +23,10 @@ def learner():
 
 
 def same_weights(a: torch.nn.Module, b: torch.nn.Module) -> bool:
-    return all(torch.equal(x.cpu(), y.cpu()) for x, y in zip(a.state_dict().values(), b.state_dict().values()))
+    return all(
+        torch.equal(x.cpu(), y.cpu())
+        for x, y in zip(a.state_dict().values(), b.state_dict().values())
+    )
 
 
 def test_queued_updates_are_the_loops_updates_in_order():
@@ -44,7 +47,9 @@ def test_queued_updates_are_the_loops_updates_in_order():
         bg.submit(1, 112)
         bg.drain()
         assert lrn.updates == ref_learner.updates == 5 and bg.updates == 5
-        assert same_weights(lrn.net, ref_learner.net) and same_weights(lrn.target, ref_learner.target)
+        assert same_weights(lrn.net, ref_learner.net) and same_weights(
+            lrn.target, ref_learner.target
+        )
         assert len(bg.take_stats()) == 5 and bg.take_stats() == []
         # after a drain the acting copy holds the trained weights, on the CPU
         assert same_weights(bg.actor, lrn.net)

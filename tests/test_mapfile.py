@@ -9,7 +9,7 @@ import yaml
 from conftest import DATA, corridor, make_map
 
 from fireugv.errors import MapError
-from fireugv.sim.mapfile import held_out, load_map
+from fireugv.sim.mapfile import load_map
 from fireugv.sim.walls import merge_cells
 
 
@@ -251,16 +251,3 @@ def test_ros_modes_unknown_pixels(tmp_path):
     _write_pgm(tmp_path / "raw.pgm", raw)
     m = make_map(dict(base, image="raw.pgm", mode="raw"), base_dir=tmp_path)
     assert m.occupancy[r, c] and m.occupancy[0, 0] and not m.occupancy[100, 50]
-
-
-def test_held_out_names_the_test_and_holdout_sets_only():
-    for p in (
-        "maps/test",
-        "maps/test/",
-        "maps/test/ring_a.yaml",
-        "../shared/holdout",
-        "/x/holdout/m.yaml",
-    ):
-        assert held_out(p), p
-    for p in ("maps/val", "maps/train", "/tmp/pytest-of-root/test_x0/maps", "maps/tests_of_mine"):
-        assert not held_out(p), p

@@ -584,29 +584,3 @@ def test_demo_flags_are_stored_sampled_checkpointed_and_optional_in_old_states(t
     with pytest.raises(ValueError, match="demo"):
         buf.add(obs, np.zeros(2, int), np.zeros(2), obs, np.zeros(2, bool), np.zeros(2, bool),
                 demo=np.array([True]))  # fmt: skip
-
-
-def test_saved_demonstrations_are_each_streams_demo_rows_oldest_first_after_the_ring_wraps(
-    tmp_path,
-):
-    from fireugv.agent.replay import saved_demonstrations
-
-    buf = make_replay("uniform", 16, 2, grid_size=S, seed=1)  # 8 rows per sub-env: wraps at 8
-    obs = {"occupancy": np.zeros((2, S, S), np.uint8), "heat": np.zeros((2, S, S), np.uint8),
-           "velocity": np.zeros((2, 2), np.float32)}  # fmt: skip
-    for i in range(13):
-        nxt = {k: v.copy() for k, v in obs.items()}
-        nxt["velocity"] = np.full((2, 2), float(i + 1), np.float32)
-        buf.add(obs, np.array([i % 5, 4 - i % 5]), np.zeros(2), nxt, np.zeros(2, bool),
-                np.zeros(2, bool), demo=np.array([True, i % 2 == 0]))  # fmt: skip
-        obs = nxt
-    buf.save(tmp_path / "r.npz")
-    s0, s1 = saved_demonstrations(tmp_path / "r.npz")
-    # sub-env 0: every step a demonstration; the ring holds steps 5..12, of which the newest is
-    # not sampleable yet (ready once the stream goes on)
-    assert s0["velocity"][:, 0].tolist() == [float(i) for i in range(5, 12)]
-    assert s0["action"].tolist() == [i % 5 for i in range(5, 12)]
-    assert s0["grid"].shape == (7, 2, S, S)
-    # sub-env 1: only its even steps
-    assert s1["velocity"][:, 0].tolist() == [6.0, 8.0, 10.0]
-    assert s1["action"].tolist() == [4 - i % 5 for i in (6, 8, 10)]

@@ -310,23 +310,6 @@ def test_a_run_with_demonstrations_stores_the_experts_driving(tiny, tmp_path):
     assert tr.replay.stored_demo().all(), "every stored transition is flagged a demonstration"
 
 
-def test_mend_log_keeps_the_history_that_went_on(tmp_path):
-    """A log written before resumes cut it: the killed stretch (101-103) precedes the rows the
-    resumed run logged again from its checkpoint at 100; those later rows are the ones kept."""
-    from fireugv.train import mend_log
-
-    log = tmp_path / "train.csv"
-    steps_and_values = [(99, "a"), (100, "a"), (101, "lost"), (102, "lost"), (103, "lost"),
-                        (101, "b"), (102, "b"), (103, "b"), (104, "b")]  # fmt: skip
-    log.write_text("step,v\n" + "".join(f"{s},{v}\n" for s, v in steps_and_values))
-    assert mend_log(log) == 3
-    assert [(int(r["step"]), r["v"]) for r in rows(log)] == [
-        (99, "a"), (100, "a"), (101, "b"), (102, "b"), (103, "b"), (104, "b")]  # fmt: skip
-    before = log.read_bytes()
-    assert mend_log(log) == 0 and log.read_bytes() == before  # in order: left as it is
-    assert mend_log(tmp_path / "none.csv") == 0
-
-
 def test_training_envs_render_every_train_camera_period_steps_evaluation_every_env_one(tiny):
     from fireugv.train import training_env_config
 
@@ -351,7 +334,15 @@ def test_lockstep_runs_are_reproducible_and_every_layout_logs_its_profile(tiny, 
         assert res["step"] >= 160
         log = rows(tmp_path / name / "train.csv")
         assert int(log[-1]["updates"]) > 0
-        for c in ("env_ms", "act_ms", "learn_ms", "wait_ms", "add_ms", "lag_ms", "learn_ms_per_update"):
+        for c in (
+            "env_ms",
+            "act_ms",
+            "learn_ms",
+            "wait_ms",
+            "add_ms",
+            "lag_ms",
+            "learn_ms_per_update",
+        ):
             assert float(log[-1][c]) >= 0.0, c
         assert float(log[-1]["env_ms"]) > 0 and float(log[-1]["learn_ms_per_update"]) > 0
         ck = load_checkpoint(tmp_path / name / "checkpoints" / "last.pt")

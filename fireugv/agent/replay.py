@@ -614,21 +614,6 @@ class _Storage:
             self.load_state_dict({k: data[k] for k in data.files})
 
 
-def saved_demonstrations(path: str | Path) -> list[dict[str, np.ndarray]]:
-    """The sampleable demonstration transitions of a replay written by ``save``, per sub-env stream,
-    oldest first: dicts of ``grid`` [n, 2, S, S] uint8, ``velocity`` [n, 2] and ``action`` [n]."""
-    with np.load(path, allow_pickle=False) as z:
-        ready, demo, cursor = z["ready"], z["demo"], z["cursor"]
-        grid, velocity, action = z["grid"], z["velocity"], z["action"]
-    rows, streams = ready.shape  # the filled rows: in a ring not yet full, cursor == rows
-    out = []
-    for e in range(streams):
-        order = (np.arange(rows) + cursor[e]) % rows  # from the next row to write: the oldest
-        idx = order[ready[order, e] & demo[order, e]]
-        out.append({"grid": grid[idx, e], "velocity": velocity[idx, e], "action": action[idx, e]})
-    return out
-
-
 # the arrays a checkpoint holds: per row (the filled rows only) and per sub-env
 _ROW_ARRAYS = "grid velocity action reward terminated truncated final_id ready demo".split()
 _OPTIONAL = {"demo"}  # added after checkpoints existed

@@ -220,13 +220,6 @@ class _Reader:
         return _Reader(self.source, data, where, keys)
 
 
-def held_out(maps: str | Path) -> bool:
-    """True for map sets nothing may be tuned or chosen on: ``maps/test`` (any folder or file under
-    a ``test`` folder) and anything under a ``holdout`` folder."""
-    parts = Path(maps).parts
-    return "test" in parts or "holdout" in parts
-
-
 def load_map(path: str | Path, robot_radius: float = 0.25) -> MapSpec:
     """Load and validate a map file.
 

@@ -1,6 +1,6 @@
 """What a policy collides with, and what its forward shield saw then: one line per episode.
 
-    python experiments/collision_probe.py POLICY.pt [--maps maps/val] --seeds 200014 200000
+    python experiments/diagnostics/collision_probe.py POLICY.pt [--maps maps/val] --seeds 200014 200000
                                           [--shield-start 0]
 
 Replays ``fireugv evaluate``'s episodes of those seeds (the same env, the policy's epsilon stream
@@ -14,14 +14,21 @@ from __future__ import annotations
 
 import argparse
 import collections
+import sys
+from pathlib import Path
 
 import gymnasium as gym
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.policy import DQNPolicy
 from fireugv.agent.shield import ForwardShield
-from fireugv.sim.mapfile import held_out
 from fireugv.types import Action
+
+sys.path[:0] = [
+    str(Path(__file__).resolve().parent),
+    str(Path(__file__).resolve().parents[1]),
+]  # demos, lab
+from lab import held_out  # noqa: E402
 
 
 def main() -> None:

@@ -1,4 +1,5 @@
-"""A finished run kept small enough for git, and the trained steps of a run folder or a kept one.
+"""What the experiment scripts share: the map sets nothing may be tuned on, a finished run kept
+small enough for git, and the trained steps of a run folder or a kept one.
 
 A ``fireugv train`` run folder holds ``checkpoints/`` (the learner, its optimizer and the replay:
 over 400 MB at the paper's 50k capacity), which stays out of git; on a machine where each session
@@ -14,17 +15,24 @@ import json
 import shutil
 from pathlib import Path
 
-from .errors import FireUGVError
+from fireugv.errors import FireUGVError
 
 KEPT = ("config.yaml", "meta.json", "ablate.json", "train.csv", "eval.csv", "learning_curve.png",
         "best.pt")  # fmt: skip
 RECORD = "record.json"
 
 
+def held_out(maps: str | Path) -> bool:
+    """True for map sets nothing may be tuned or chosen on: ``maps/test`` (any folder or file under
+    a ``test`` folder) and anything under a ``holdout`` folder."""
+    parts = Path(maps).parts
+    return "test" in parts or "holdout" in parts
+
+
 def trained_steps(folder: str | Path) -> tuple[int, int] | None:
     """(steps trained, budget) of a run folder (its ``checkpoints/last.pt``) or of a kept run (its
     ``record.json``); ``None`` for a folder that is neither."""
-    from .agent.policy import load_checkpoint
+    from fireugv.agent.policy import load_checkpoint
 
     folder = Path(folder)
     last, record = folder / "checkpoints" / "last.pt", folder / RECORD
@@ -45,7 +53,7 @@ def half_precision(src: str | Path, dest: str | Path) -> None:
     (half the bytes; loading casts them back to the network's float32)."""
     import torch
 
-    from .train import atomic_save
+    from fireugv.train import atomic_save
 
     ck = torch.load(src, map_location="cpu", weights_only=True)
     ck["net"] = {k: v.half() if v.is_floating_point() else v for k, v in ck["net"].items()}

@@ -1,6 +1,6 @@
 """How often a DQN's greedy action is A*'s: on the demonstrations it trained on, and on fresh ones.
 
-    python experiments/demo_agreement.py POLICY.pt [--replay RUN/checkpoints/replay_*.npz]
+    python experiments/diagnostics/demo_agreement.py POLICY.pt [--replay RUN/checkpoints/replay_*.npz]
                                          [--maps maps/val] [--episodes 6] [--seed 5000]
                                          [--astar FIELD=VALUE,...] [--json OUT.json]
 
@@ -30,10 +30,15 @@ from fireugv.agent.demo import expert_steps
 from fireugv.agent.dqn import obs_to_arrays
 from fireugv.agent.heuristic import make_heuristic, parse_fields
 from fireugv.agent.policy import DQNPolicy
-from fireugv.agent.replay import saved_demonstrations
 from fireugv.config import HeuristicConfig
-from fireugv.sim.mapfile import held_out
 from fireugv.types import Action
+
+sys.path[:0] = [
+    str(Path(__file__).resolve().parent),
+    str(Path(__file__).resolve().parents[1]),
+]  # demos, lab
+from demos import saved_demonstrations  # noqa: E402
+from lab import held_out  # noqa: E402
 
 N_ACTIONS = len(Action)
 
@@ -62,7 +67,8 @@ def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg:
     env = gym.make("FireUGV-v0", maps=maps, config=pol.config.env)
     seeds = range(seed, seed + episodes)
     steps = [
-        (*obs_to_arrays(obs), a) for obs, _, a in expert_steps(env, make_heuristic(astar_cfg), seeds)
+        (*obs_to_arrays(obs), a)
+        for obs, _, a in expert_steps(env, make_heuristic(astar_cfg), seeds)
     ]
     env.close()
     grid, vel, act = zip(*steps)

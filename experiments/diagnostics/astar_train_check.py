@@ -1,6 +1,6 @@
 """A quick check of the A* baseline on the train maps while it is being tuned (never on maps/test).
 
-    python experiments/astar_train_check.py [--episodes 20] [--maps maps/train]
+    python experiments/diagnostics/astar_train_check.py [--episodes 20] [--maps maps/train]
         [--config configs/main.yaml] [--compare-search] [--variant FIELD=VALUE[,FIELD=VALUE]]...
         [--workers 2]
 
@@ -15,15 +15,22 @@ changed (``--variant lookahead=1.2,aim_tol=0.6``); every variant runs the same e
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 from fireugv.agent.heuristic import make_heuristic, parse_fields
 from fireugv.config import HeuristicConfig
 from fireugv.env import FireUGVEnv
-from fireugv.sim.mapfile import held_out
 from fireugv.train import load_run_config
 from fireugv.types import Action
+
+sys.path[:0] = [
+    str(Path(__file__).resolve().parent),
+    str(Path(__file__).resolve().parents[1]),
+]  # demos, lab
+from lab import held_out  # noqa: E402
 
 
 def parse_variant(text: str) -> dict:

@@ -1,8 +1,8 @@
 """How well the DQN's network can imitate A* at all, from which inputs: behaviour cloning.
 
-    python experiments/bc_probe.py collect --maps maps/val --episodes 6 --seed 5000 --out val.npz
+    python experiments/diagnostics/bc_probe.py collect --maps maps/val --episodes 6 --seed 5000 --out val.npz
                                            [--astar FIELD=VALUE,...]
-    python experiments/bc_probe.py fit TRAIN.npz --test val.npz [--steps 6000] [--shift 0 3]
+    python experiments/diagnostics/bc_probe.py fit TRAIN.npz --test val.npz [--steps 6000] [--shift 0 3]
                                        [--inputs local local+wide] [--json OUT.json]
 
 ``collect`` drives A* episodes (maps/train or maps/val) in the env of ``configs/main.yaml`` and
@@ -38,14 +38,19 @@ from fireugv.agent.demo import expert_steps
 from fireugv.agent.dqn import obs_to_arrays
 from fireugv.agent.heuristic import make_heuristic, parse_fields
 from fireugv.agent.networks import QNetwork
-from fireugv.agent.replay import saved_demonstrations
 from fireugv.config import HeuristicConfig
 from fireugv.env import FireUGVEnv
 from fireugv.grid import GridSpec
 from fireugv.observation import UNKNOWN, ObservationBuilder
-from fireugv.sim.mapfile import held_out
 from fireugv.train import load_run_config
 from fireugv.types import Action, Belief
+
+sys.path[:0] = [
+    str(Path(__file__).resolve().parent),
+    str(Path(__file__).resolve().parents[1]),
+]  # demos, lab
+from demos import saved_demonstrations  # noqa: E402
+from lab import held_out  # noqa: E402
 
 WIDE_CELL = 0.5  # [m]: 64 cells x 0.5 m = a 32 m window, the largest building's 26 m and more
 
@@ -178,7 +183,9 @@ def main(argv: list[str] | None = None) -> dict:
     c.add_argument("--maps", default="maps/val")
     c.add_argument("--episodes", type=int, default=6)
     c.add_argument("--seed", type=int, default=5000)
-    c.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]", help="HeuristicConfig fields")
+    c.add_argument(
+        "--astar", default="", metavar="FIELD=VALUE[,...]", help="HeuristicConfig fields"
+    )
     c.add_argument("--config", default="configs/main.yaml", help="the env of this preset")
     c.add_argument("--out", required=True)
     f = sub.add_parser("fit", help="behaviour cloning on TRAIN, accuracy on held-out and --test")

@@ -1,6 +1,6 @@
 """Does today's code give a stored evaluation's episodes? Reruns its first N episodes and compares.
 
-    python experiments/same_episodes.py results/main/astar_map_default [results/main/main_s2 ...] --episodes 4
+    python experiments/diagnostics/same_episodes.py results/main/astar_map_default [results/main/main_s2 ...] --episodes 4
 
 Each folder is one ``main_result.py`` evaluation (``inputs.json``, ``results.json``,
 ``episodes.json``). Its policies (from ``results.json``), maps and env config (from ``inputs.json``;

@@ -1,8 +1,8 @@
 """What a checkpoint's greedy policy does: per episode, its action counts and reward terms.
 
-    python experiments/policy_trace.py runs/main/main_s0/best.pt [--maps maps/val] [--episodes 4]
+    python experiments/diagnostics/policy_trace.py runs/main/main_s0/best.pt [--maps maps/val] [--episodes 4]
                                        [--curriculum] [--seed 1000] [--shield]
-    python experiments/policy_trace.py astar [--config configs/main.yaml] ...
+    python experiments/diagnostics/policy_trace.py astar [--config configs/main.yaml] ...
 
 ``astar`` traces the A* baseline instead, in the env of ``--config``, for a side-by-side.
 
