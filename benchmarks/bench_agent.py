@@ -58,7 +58,7 @@ import numpy as np
 
 import fireugv
 from fireugv.config import DQNConfig, LearnerConfig, RunConfig, override
-from fireugv.train import git_commit
+from fireugv.runmeta import git_commit
 
 ROOT = Path(__file__).resolve().parents[1]
 PROTOCOL_STEPS, PROTOCOL_LEARNING_STARTS = 300_000, 5_000

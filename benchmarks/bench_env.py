@@ -49,7 +49,7 @@ import numpy as np  # noqa: E402
 
 import fireugv  # noqa: E402
 from fireugv.config import EnvConfig  # noqa: E402
-from fireugv.train import git_commit  # noqa: E402
+from fireugv.runmeta import git_commit  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CURRENT = "fireugv.env"

@@ -25,6 +25,7 @@ import cv2
 import numpy as np
 
 from fireugv.config import MappingConfig, ObservationConfig, PerceptionConfig, SimConfig
+from fireugv.figures import save_figure
 from fireugv.geometry import Pose2
 from fireugv.mapping.occupancy import OccupancyGrid
 from fireugv.observation import ObservationBuilder
@@ -270,7 +271,7 @@ def write_pngs(world, pose, poses, detectors, base, out: Path) -> None:
             f"{world.spec.name}: mode {m}, fire and heat source in view, ground-truth pose"
         )
         fig.tight_layout()
-        fig.savefig(out / f"fusion_{m}.png")
+        save_figure(fig, out / f"fusion_{m}.png")
         plt.close(fig)
 
 

@@ -31,10 +31,10 @@ from fireugv.geometry import wrap_angle
 from fireugv.mapping.metrics import ate_rmse, map_agreement, rpe_rmse, true_occupancy_on
 from fireugv.mapping.occupancy import OccupancyGrid
 from fireugv.mapping.odometry import ESTIMATORS
+from fireugv.runmeta import git_commit
 from fireugv.sim.mapfile import load_map
 from fireugv.sim.sensors import Lidar2D, WheelOdometry
 from fireugv.sim.world import World
-from fireugv.train import git_commit
 
 ROOT = Path(__file__).resolve().parents[1]
 MODES = ("kiss_icp", "wheel_odometry", "ground_truth")

@@ -1,4 +1,6 @@
 # The paper's DQN + PER protocol (every value the paper states; the rest are the package defaults).
+# One package default changes what the training envs see: train.camera_period 2, they render the
+# cameras every other step (evaluation every step; results/camera_period).
 # fireugv train --config configs/paper.yaml --out runs/paper_s0 --seed 0
 dqn:
   hidden: 512          # conv 32 8x8/4, conv 64 4x4/2, fc 512, fc |A|

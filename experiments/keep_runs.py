@@ -2,11 +2,11 @@
 
     python experiments/keep_runs.py runs/main [runs/ablations ...] [--to results/runs]
 
-A run's checkpoints (the learner and its replay, over 400 MB) stay out of git, so on machines where
-each session starts from a fresh clone a run lasts one session. This copies each finished run's
+A run's checkpoints (the learner and its replay, over 400 MB) stay out of git, so on a machine that
+starts from a fresh clone a run lasts only as long as that clone. This copies each finished run's
 config, logs, learning curve and ``best.pt`` (about 5 MB; ``lab.keep``) to
 ``--to/<grid folder name>/<run>/``, which ``main_result.py --grid`` and ``ship_policy.py --grid``
-read like the run folder, so seeds trained in different sessions add up. Runs short of their budget
+read like the run folder, so seeds trained on different machines add up. Runs short of their budget
 are listed and left alone (they resume from their checkpoints while those last).
 """
 

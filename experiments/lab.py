@@ -2,8 +2,8 @@
 small enough for git, and the trained steps of a run folder or a kept one.
 
 A ``fireugv train`` run folder holds ``checkpoints/`` (the learner, its optimizer and the replay:
-over 400 MB at the paper's 50k capacity), which stays out of git; on a machine where each session
-starts from a fresh clone the run is gone with it. ``keep(run, dest)`` copies what the experiment
+over 400 MB at the paper's 50k capacity), which stays out of git; on a machine that starts from a
+fresh clone the run is gone with the clone. ``keep(run, dest)`` copies what the experiment
 scripts read from a finished run (its config, logs, learning curve and ``best.pt``, the policy its
 periodic evaluation on maps/val chose, its weights in half precision) and writes ``record.json`` with the steps it was trained to
 and its budget, so that ``experiments/main_result.py`` and ``ship_policy.py`` read it like the run.
@@ -53,7 +53,7 @@ def half_precision(src: str | Path, dest: str | Path) -> None:
     (half the bytes; loading casts them back to the network's float32)."""
     import torch
 
-    from fireugv.train import atomic_save
+    from fireugv.runmeta import atomic_save
 
     ck = torch.load(src, map_location="cpu", weights_only=True)
     ck["net"] = {k: v.half() if v.is_floating_point() else v for k, v in ck["net"].items()}

@@ -124,8 +124,8 @@ def _sha(path: str) -> str:
 
 def same_inputs(stored, now, default) -> bool:
     """``stored == now``, except that an option newer than the stored evaluation (absent from it)
-    matches when ``now`` has it at its ``default``: a new option's default keeps the old behaviour
-    (``observation.border_search``, session 8, gave the stored episodes seed for seed)."""
+    matches when ``now`` has it at its ``default``: an option's default keeps the behaviour
+    without it (``experiments/diagnostics/same_episodes.py`` checks a stored evaluation)."""
     if isinstance(stored, dict) and isinstance(now, dict):
         d = default if isinstance(default, dict) else {}
         return set(stored) <= set(now) and all(

@@ -1,4 +1,4 @@
-"""A 300k-step run of the main config on the current training loop beside the three seeds of the
+"""A 300k-step run of the main config on the default training loop beside the three seeds of the
 report's main result (trained on the lockstep loop, a camera frame every step): time, learning
 curves and maps/val success.
 
@@ -22,6 +22,8 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+
+from fireugv.figures import save_figure
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -54,7 +56,7 @@ def plot(run: Path, baseline: list[Path], out: Path) -> None:
         ax.set_xlabel("env steps")
     axes[0].legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    fig.savefig(out / "curves.png", dpi=110)
+    save_figure(fig, out / "curves.png", dpi=110)
     plt.close(fig)
 
 
@@ -81,7 +83,7 @@ def main() -> None:
                    workers=args.workers, progress=False)  # fmt: skip
     tr = rows(out / "train.csv")
     learning = [float(r["steps_per_s"]) for r in tr if int(r["step"]) > 5_000]
-    lines = ["# A 300k-step run of the main config on the current training loop", "",
+    lines = ["# A 300k-step run of the main config on the default training loop", "",
              f"Written by `python experiments/train_300k.py --run {args.run}`; the run's command is in "
              "`meta.json`, its wall time (GNU `time`) in `time.txt`.", ""]  # fmt: skip
     t = out / "time.txt"

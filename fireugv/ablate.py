@@ -78,6 +78,8 @@ def grid(configs: Iterable[str | Path], seeds: Iterable[int], out: str | Path,
         )
     if len(set(seeds)) < len(seeds):
         raise ConfigError(f"--seeds: expected distinct seeds, got {seeds}")
+    if not seeds or min(seeds) < 0:
+        raise ConfigError(f"--seeds: expected seeds >= 0, got {seeds}")
     runs = []
     for path in configs:
         for seed in seeds:
@@ -101,13 +103,18 @@ class Plan:
 def plan_run(run: Run) -> Plan:
     """Read the run folder (its ``last.pt`` step) and say what to do with it."""
     from .agent.policy import load_checkpoint
+    from .checkpoint import missing_training_state
 
     last = run.out / "checkpoints" / "last.pt"
     if last.is_file():
         try:
-            step = int(load_checkpoint(last)["step"])
+            ck = load_checkpoint(last)
         except FireUGVError as e:
             return Plan("refuse", 0, str(e))
+        if missing_training_state(ck):  # a best.pt copied over it: nothing to resume from
+            return Plan("refuse", 0, f"{last}: a policy file (like best.pt), not a training "
+                        "checkpoint: it holds no training state to resume from")  # fmt: skip
+        step = int(ck["step"])
         # a vector step adds n_envs steps, so a finished run can end up to n_envs - 1 past its budget
         if run.steps <= step < run.steps + run.cfg.train.n_envs:
             return Plan("skip", step)
@@ -144,7 +151,7 @@ class TrainJob:
 
 
 def train_run(job: TrainJob) -> dict:
-    """Train (or resume) one run to its budget; its final step and its wall time over sessions [s]."""
+    """Train (or resume) one run to its budget; its final step and its wall time over every process that trained it [s]."""
     from .train import Trainer
 
     with WallClock(job.run.out) as clock:
@@ -154,7 +161,7 @@ def train_run(job: TrainJob) -> dict:
 
 
 def wall_time(run_dir: Path) -> float | None:
-    """[s] the training time ``fireugv ablate`` has spent on a run, over its sessions (None: none)."""
+    """[s] the training time ``fireugv ablate`` has spent on a run, over every process that trained it (None: none)."""
     import json
 
     f = run_dir / "ablate.json"
@@ -162,9 +169,9 @@ def wall_time(run_dir: Path) -> float | None:
 
 
 class WallClock:
-    """Adds a training session's time to the run's ``ablate.json``, every ``every_s`` while it runs
-    and once at the end, so a run killed mid-session (the session ended) loses at most ``every_s``
-    of its count rather than the whole session's."""
+    """Adds one training process's time to the run's ``ablate.json``, every ``every_s`` while it
+    runs and once at the end, so a process killed mid-run loses at most ``every_s`` of its count
+    rather than all of it."""
 
     def __init__(self, run_dir: Path, every_s: float = 60.0):
         self.run_dir, self.every_s = run_dir, every_s
@@ -190,7 +197,7 @@ class WallClock:
     def _write(self) -> None:
         import json
 
-        from .train import atomic_write_text
+        from .runmeta import atomic_write_text
 
         self.total = self.base + time.perf_counter() - self._t0
         self.run_dir.mkdir(parents=True, exist_ok=True)
@@ -351,7 +358,7 @@ def train_grid(runs: list[Run], executor, progress: bool = True) -> dict[str, di
             else:
                 rec.update(status="finished", **value)
                 show.done(f"{run.name}: finished, {value['step']} steps in {value['wall_s']:.0f} s "
-                          "of training over its sessions")  # fmt: skip
+                          "of training over every process that trained it")  # fmt: skip
     finally:
         show.close()
     return records
@@ -399,7 +406,13 @@ def run(configs: Iterable[str | Path], seeds: Iterable[int], out: str | Path,
     out, configs, seeds = Path(out), [str(c) for c in configs], list(seeds)
     if eval_maps and eval_episodes < 1:
         raise ConfigError(f"--eval-episodes: expected a positive integer, got {eval_episodes}")
+    if eval_maps and eval_seed < 0:
+        raise ConfigError(f"--eval-seed: expected a seed >= 0, got {eval_seed}")
     runs = grid(configs, seeds, out, steps)
+    if eval_maps:  # before any training, not after it in every evaluation job
+        from .evaluate import check_maps
+
+        check_maps(eval_maps, "--eval-maps")
     executor = executor or LocalExecutor(1)
     out.mkdir(parents=True, exist_ok=True)
     records = train_grid(runs, executor, progress)

@@ -70,7 +70,7 @@ def variant_summary(entries: list[dict]) -> dict:
 def build(rows: list[dict], meta: dict) -> dict:
     """The report: ``meta`` (the grid; version and commit added), ``runs``, ``variants``."""
     from . import __version__
-    from .train import git_commit
+    from .runmeta import git_commit
 
     entries = [run_entry(r) for r in rows]
     variants = {}

@@ -8,32 +8,120 @@ import signal
 import sys
 from pathlib import Path
 
+from . import __version__
 from .errors import FireUGVError
+
+DEFAULT_CONFIG = Path("configs/main.yaml")
+"""``fireugv train``'s preset when no --config is given (the main result's DQN+PER), read from the
+current folder: configs/ and the maps its paths name are the repository's, not an installed
+package's"""
+"""what a training checkpoint (a run's checkpoints/last.pt) holds beyond a policy file (best.pt)"""
 
 EPILOG = """examples:
   fireugv demo                                  scripted drive on a shipped test map, table + PNGs
+  fireugv train --out runs/main_s0 --seed 0     train configs/main.yaml (run from the repository root)
+  fireugv evaluate --policy runs/main_s0/best.pt --vs astar --maps maps/test --episodes 50
   fireugv maps check maps/train/*.yaml          validate maps (exit 1 and say why if any is bad)
   fireugv maps show maps/test/ring_a.yaml --out ring.png
   fireugv maps generate --kind rooms --seed 7 --out my_rooms.yaml
   fireugv bench world --json out/bench_world.json
   fireugv bench env --baseline HEAD --out results/bench_env.md   env steps/s now vs the last commit
-  fireugv ablate --configs configs/paper.yaml configs/no_per.yaml --seeds 0 1 2 --out runs/ablate \
+  fireugv ablate --configs configs/paper.yaml configs/no_per.yaml --seeds 0 1 2 --out runs/ablate \\
       --parallel 2 --eval-maps maps/test     preset x seed grid, resumable; report.md/json
 """
 
 
-def _map_files(paths: list[str]) -> list[Path]:
-    files: list[Path] = []
-    for p in map(Path, paths):
-        files.extend(sorted(p.glob("*.yaml")) if p.is_dir() else [p])
-    return files
+# ---------------------------------------------------------------------- argument checks
+def positive_int(text: str) -> int:
+    """argparse type of a count (episodes, steps, workers): an integer >= 1."""
+    v = int(text)
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {v}")
+    return v
 
 
+def nonnegative_int(text: str) -> int:
+    """argparse type of a seed or an optional count: an integer >= 0."""
+    v = int(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {v}")
+    return v
+
+
+def nonnegative_float(text: str) -> float:
+    """argparse type of a multiplier: a number >= 0."""
+    v = float(text)
+    if not v >= 0:  # NaN too
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text}")
+    return v
+
+
+def positive_float(text: str) -> float:
+    """argparse type of a length: a number > 0."""
+    v = float(text)
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text}")
+    return v
+
+
+def out_folder(path: str, flag: str = "--out") -> Path:
+    """``path`` as an output folder: absent (it is made) or a folder, never a file."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise FireUGVError(f"{flag} {p}: exists and is not a folder")
+    return p
+
+
+def checked_checkpoint(path: str | Path, flag: str, training: bool = False) -> dict:
+    """The fireugv checkpoint at ``path``, checked in this process before any worker starts: a
+    policy file (a run's best.pt or checkpoints/last.pt) or, with ``training``, a training checkpoint
+    (checkpoints/last.pt, which also holds the learner and the loop's state)."""
+    import zipfile
+
+    from .agent.policy import load_checkpoint
+
+    p = Path(path)
+    if not p.is_file():
+        raise FireUGVError(f"{flag} {p}: checkpoint not found")
+    if not zipfile.is_zipfile(p):
+        raise FireUGVError(f"{flag} {p}: not a torch checkpoint (torch.save writes a zip archive; "
+                           "this file is not one)")  # fmt: skip
+    try:
+        ck = load_checkpoint(p)
+    except FireUGVError as e:  # torch's own reasons run to many lines: the first says it
+        raise FireUGVError(f"{flag} {str(e).splitlines()[0]}") from None
+    from .checkpoint import missing_training_state
+
+    missing = missing_training_state(ck)
+    if training and missing:
+        raise FireUGVError(f"{flag} {p}: a policy file (like best.pt), not a training checkpoint: "
+                           f"it holds no training state ({', '.join(missing)}) to resume from")  # fmt: skip
+    return ck
+
+
+def default_config() -> Path:
+    """``DEFAULT_CONFIG`` in the current folder, or a clear error saying where to run from."""
+    if DEFAULT_CONFIG.is_file():
+        return DEFAULT_CONFIG
+    checkout = Path(__file__).resolve().parents[1]
+    where = (f"the repository root ({checkout})" if (checkout / DEFAULT_CONFIG).is_file() else
+             "the repository root (an installed package has no configs/ or maps/)")  # fmt: skip
+    raise FireUGVError(f"--config: the default {DEFAULT_CONFIG} is not in the current folder "
+                       f"{Path.cwd()}; run from {where} or pass --config PRESET.yaml")  # fmt: skip
+
+
+# ---------------------------------------------------------------------- commands
 def cmd_maps_check(args) -> int:
     from .sim.mapfile import load_map
 
-    bad = 0
-    for path in _map_files(args.files):
+    bad, files = 0, []
+    for p in map(Path, args.files):
+        found = sorted(p.glob("*.yaml")) if p.is_dir() else [p]
+        if not found:
+            print(f"FAIL {p}: a folder with no map files (*.yaml) in it")
+            bad += 1
+        files += found
+    for path in files:
         try:
             m = load_map(path, args.robot_radius)
         except FireUGVError as exc:
@@ -82,8 +170,14 @@ def cmd_demo(args) -> int:
 
     from .demo import run
 
+    shipped = sorted((Path(__file__).resolve().parents[1] / "maps" / "test").glob("*.yaml"))
+    if args.map is None and not shipped:
+        raise FireUGVError("--map: no shipped test maps next to this package (an installed package "
+                           "has no maps/): pass --map FILE.yaml")  # fmt: skip
+    out_folder(args.out)
     with tqdm(total=args.steps, desc="scripted drive", unit="step") as bar:
-        s = run(args.map, steps=args.steps, seed=args.seed, out=args.out, progress=bar)
+        s = run(args.map or shipped[0], steps=args.steps, seed=args.seed, out=args.out,
+                progress=bar)  # fmt: skip
     print()
     print("| " + " | ".join(k for k in s if k != "pngs") + " |")
     print("|" + "---|" * (len(s) - ("pngs" in s)))
@@ -101,8 +195,15 @@ def cmd_bench(args) -> int:
         raise FireUGVError(
             f"{script}: benchmark not found (benchmarks live in the source checkout)"
         )
-    sys.argv = [str(script), *args.rest]
-    runpy.run_path(str(script), run_name="__main__")
+    argv, sys.argv = sys.argv, [str(script), *args.rest]
+    try:
+        runpy.run_path(str(script), run_name="__main__")
+    except SystemExit as e:  # the benchmark's own exit: a usage error (2), its verdict
+        if isinstance(e.code, str):
+            print(f"error: {e.code}", file=sys.stderr)
+        return e.code if isinstance(e.code, int) else int(e.code is not None)
+    finally:
+        sys.argv = argv
     return 0
 
 
@@ -112,15 +213,21 @@ def cmd_evaluate(args) -> int:
     from .evaluate import evaluate
 
     policies = [args.policy] + ([args.vs] if args.vs else [])
+    if args.vs == args.policy:
+        raise FireUGVError(f"--vs {args.vs}: the same policy as --policy; compare two policies")
+    out_folder(args.out)
     cfg = EnvConfig(max_steps=args.max_steps)
+    flags = {args.policy: "--policy", args.vs: "--vs"}
     ckpts = [p for p in policies if p.endswith(".pt")]
-    if (
-        ckpts
-    ):  # the env a checkpoint was trained in (its fusion mode, observation), for every policy
-        from .agent.policy import load_checkpoint
-
-        cfg = load_checkpoint(ckpts[0])["run_config"].env
-        cfg = dataclasses.replace(cfg, max_steps=args.max_steps)
+    envs = [checked_checkpoint(p, flags[p])["run_config"].env for p in ckpts]
+    if envs:  # the env a checkpoint was trained in (its fusion mode, observation), for every policy
+        cfg = dataclasses.replace(envs[0], max_steps=args.max_steps)
+        diff = [f.name for f in dataclasses.fields(cfg) if f.name != "max_steps"
+                and getattr(envs[0], f.name) != getattr(envs[-1], f.name)]  # fmt: skip
+        if diff:
+            raise FireUGVError(f"--vs {ckpts[1]}: trained in another env than --policy {ckpts[0]} "
+                               f"(env.{', env.'.join(diff)} differ); one evaluation runs one env: "
+                               "evaluate them one at a time")  # fmt: skip
         print(f"env config from {ckpts[0]} (fusion {cfg.perception.mode})")
     cfg = with_options(
         cfg,
@@ -131,24 +238,34 @@ def cmd_evaluate(args) -> int:
         carts=args.carts,
     )
     res = evaluate(policies, args.maps, args.episodes, args.seed, args.out, workers=args.workers,
-                   record=True if args.record < 0 else args.record, config=cfg)  # fmt: skip
+                   record=args.record, config=cfg)  # fmt: skip
     print((Path(args.out) / "results.md").read_text())
     print(f"wrote {args.out}/results.json, results.md, metrics.png, trajectories_*.png")
     return 0 if res else 1
 
 
 def cmd_train(args) -> int:
+    from .evaluate import check_maps
     from .train import Trainer, load_run_config
 
+    config = Path(args.config) if args.config else default_config()
+    out = out_folder(args.out)
     overrides = {"train": {k: v for k, v in (("steps", args.steps), ("seed", args.seed),
                  ("n_envs", args.n_envs), ("eval_every", args.eval_every), ("executor", args.executor),
                  ("actors", args.actors), ("ray_address", args.address)) if v is not None}}  # fmt: skip
     if args.device is not None:
         overrides["learner"] = {"device": args.device}
-    cfg = load_run_config(args.config, overrides)
+    cfg = load_run_config(config, overrides)
     from .agent.dqn import resolve_device
 
     resolve_device(cfg.learner.device)  # a device this machine lacks fails before any work
+    # what the env workers would fail on, said here first (relative paths: from the current folder)
+    check_maps(cfg.train.maps, f"{config}: train.maps", cfg.env.sim.robot.radius)
+    if cfg.train.eval_every:
+        check_maps(cfg.train.eval_maps, f"{config}: train.eval_maps", cfg.env.sim.robot.radius)
+    last = out / "checkpoints" / "last.pt"
+    if args.resume and last.exists():
+        checked_checkpoint(last, "--resume", training=True)
     res = Trainer(cfg, args.out, resume=args.resume).run()
     print(f"trained {res['step']} steps, {res['episodes']} episodes; best eval (extinguished, "
           f"navigation, return) on {cfg.train.eval_maps}: {res['best']}")  # fmt: skip
@@ -166,6 +283,7 @@ def cmd_ablate(args) -> int:
         raise SystemExit(128 + signum)
 
     signal.signal(signal.SIGTERM, stop)
+    out_folder(args.out)
     executor = make_executor(args.executor, args.parallel, args.address)
     report = run(args.configs, args.seeds, args.out, steps=args.steps, executor=executor,
                  eval_maps=args.eval_maps, eval_episodes=args.eval_episodes, eval_seed=args.eval_seed)  # fmt: skip
@@ -191,47 +309,54 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    ap.add_argument("--version", action="version", version=f"fireugv {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
 
-    maps = sub.add_parser("maps", help="check, show and generate map files").add_subparsers(
+    def command(parent, name: str, example: str, **kw) -> argparse.ArgumentParser:
+        """A subcommand whose --help ends with an example."""
+        return parent.add_parser(name, epilog=f"example:\n  {example}",
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, **kw)  # fmt: skip
+
+    maps = command(sub, "maps", "fireugv maps check maps/train maps/val maps/test",
+                   help="check, show and generate map files").add_subparsers(
         dest="maps_cmd", required=True
-    )
-    p = maps.add_parser("check", help="validate map files; exit 1 and print why when one is bad")
+    )  # fmt: skip
+    p = command(maps, "check", "fireugv maps check maps/train/*.yaml maps/test",
+                help="validate map files; exit 1 and print why when one is bad")  # fmt: skip
     p.add_argument("files", nargs="+", help="map YAMLs or folders of them")
     p.add_argument(
-        "--robot-radius", type=float, default=0.25, help="[m] robot radius for free space"
+        "--robot-radius", type=positive_float, default=0.25, help="[m] robot radius for free space"
     )
     p.set_defaults(fn=cmd_maps_check)
-    p = maps.add_parser(
-        "show", help="render a map to PNG (walls, doors, cart paths, fire zones, heat sources)"
-    )
+    p = command(maps, "show", "fireugv maps show maps/test/ring_a.yaml --out ring.png",
+                help="render a map to PNG (walls, doors, cart paths, fire zones, heat sources)")  # fmt: skip
     p.add_argument("file")
     p.add_argument("--out", required=True, help="PNG to write")
     p.add_argument("--title")
     p.set_defaults(fn=cmd_maps_show)
-    p = maps.add_parser("generate", help="write a new procedural layout")
+    p = command(maps, "generate", "fireugv maps generate --kind rooms --seed 7 --out my_rooms.yaml "
+                "--png my_rooms.png", help="write a new procedural layout")  # fmt: skip
     p.add_argument(
         "--kind",
         required=True,
         help="corridor, rooms, l_corridor, hall, storage, ... (see maps/README.md)",
     )
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=nonnegative_int, default=0)
     p.add_argument("--out", required=True, help="YAML to write")
     p.add_argument("--png", help="also render it here")
     p.set_defaults(fn=cmd_maps_generate)
 
-    default_map = Path(__file__).resolve().parents[1] / "maps" / "test"
-    p = sub.add_parser("demo", help="scripted drive with every sensor on one map: table and PNGs")
-    p.add_argument("--map", default=str(next(iter(sorted(default_map.glob("*.yaml"))), default_map)),
-                   help="map YAML (default: the first shipped test map)")  # fmt: skip
-    p.add_argument("--steps", type=int, default=300)
-    p.add_argument("--seed", type=int, default=0)
+    p = command(sub, "demo", "fireugv demo --map maps/test/ring_a.yaml --steps 200 --out out/demo",
+                help="scripted drive with every sensor on one map: table and PNGs")  # fmt: skip
+    p.add_argument("--map", help="map YAML (default: the first shipped test map, maps/test/*.yaml)")
+    p.add_argument("--steps", type=positive_int, default=300)
+    p.add_argument("--seed", type=nonnegative_int, default=0)
     p.add_argument("--out", default="out/demo", help="folder for trajectory.png and frames.png")
     p.set_defaults(fn=cmd_demo)
 
-    p = sub.add_parser(
-        "evaluate", help="run policies on fixed-seed episodes: paper metrics, tests, table, PNGs"
-    )
+    p = command(sub, "evaluate", "fireugv evaluate --policy runs/main_s0/best.pt --vs astar "
+                "--maps maps/test --episodes 50 --out out/eval",
+                help="run policies on fixed-seed episodes: paper metrics, tests, table, PNGs")  # fmt: skip
     p.add_argument(
         "--policy", required=True,
         help="astar (the paper's frontier baseline), astar_viewpoint (the camera-viewpoint "
@@ -243,56 +368,58 @@ def build_parser() -> argparse.ArgumentParser:
         "--vs", help="a second policy on the same episodes (adds the t-test and chi-square tests)"
     )
     p.add_argument("--maps", default="maps/test", help="map folder or file")
-    p.add_argument("--episodes", type=int, default=10)
-    p.add_argument(
-        "--seed", type=int, default=0, help="episode i uses seed S + i, for every policy"
-    )
+    p.add_argument("--episodes", type=positive_int, default=10)
+    p.add_argument("--seed", type=nonnegative_int, default=0,
+                   help="episode i uses seed S + i, for every policy")  # fmt: skip
     p.add_argument("--out", default="out/eval")
-    p.add_argument("--workers", type=int, default=2, help="parallel worker processes")
-    p.add_argument("--max-steps", type=int, default=500)
-    p.add_argument("--record", nargs="?", type=int, const=-1, default=0, metavar="K",
+    p.add_argument("--workers", type=positive_int, default=2, help="parallel worker processes")
+    p.add_argument("--max-steps", type=positive_int, default=500)
+    p.add_argument("--record", nargs="?", type=nonnegative_int, const=True, default=0, metavar="K",
                    help="write Rerun .rrd recordings into --out: of every episode, or with K of each "
                         "policy's first K (fireugv replay FILE shows one)")  # fmt: skip
     p.add_argument("--fusion", choices=["fused", "thermal_only", "rgb_only", "none"],
                    help="detector mode (default: fused, or the checkpoint's)")  # fmt: skip
     p.add_argument("--pose", choices=["kiss_icp", "ground_truth", "wheel_odometry"],
                    help="pose source (default kiss_icp; ground_truth is the labelled oracle)")  # fmt: skip
-    p.add_argument(
-        "--smoke", type=float, help="smoke emission multiplier (1 = the map's; 3 = heavy)"
-    )
+    p.add_argument("--smoke", type=nonnegative_float,
+                   help="smoke emission multiplier (1 = the map's; 3 = heavy)")  # fmt: skip
     p.add_argument("--doors", choices=["map", "random", "open", "closed"],
                    help="door behaviour (default: as the map says)")  # fmt: skip
-    p.add_argument("--carts", type=int, metavar="K",
+    p.add_argument("--carts", type=nonnegative_int, metavar="K",
                    help="carts on each of the map's cart loops (default 1; 2-3 = more carts)")  # fmt: skip
     p.set_defaults(fn=cmd_evaluate)
 
-    p = sub.add_parser(
-        "train",
-        help="train the DQN (+PER): checkpoints, CSV logs, periodic eval on maps/val, resume",
-    )
-    p.add_argument("--config", default="configs/paper.yaml",
-                   help="run preset (configs/paper.yaml, no_per.yaml, no_fusion.yaml, lidar_only.yaml)")  # fmt: skip
-    p.add_argument("--steps", type=int, help="env steps (default: the config's, 300000)")
-    p.add_argument("--out", default="runs/paper", help="run folder")
+    p = command(sub, "train", "fireugv train --out runs/main_s0 --seed 0    (configs/main.yaml; run "
+                "from the repository root)",
+                help="train the DQN (+PER): checkpoints, CSV logs, periodic eval on maps/val, resume")  # fmt: skip
+    p.add_argument("--config", metavar="YAML",
+                   help=f"run preset (default: {DEFAULT_CONFIG}, the main result's DQN+PER, read from "
+                   "the current folder: run from the repository root; others: configs/paper.yaml, "
+                   "no_per.yaml, no_fusion.yaml, lidar_only.yaml). Its map paths are from the "
+                   "current folder too")  # fmt: skip
+    p.add_argument("--steps", type=positive_int, help="env steps (default: the config's, 300000)")
+    p.add_argument("--out", default="runs/main", help="run folder (default: runs/main)")
     p.add_argument(
         "--resume", action="store_true", help="continue the run in --out from its last checkpoint"
     )
-    p.add_argument("--seed", type=int, help="run seed (default: the config's, 0)")
-    p.add_argument("--n-envs", type=int, help="envs collecting in parallel (default 2)")
-    p.add_argument(
-        "--eval-every", type=int, help="env steps between evaluations on maps/val (0 = never)"
-    )
+    p.add_argument("--seed", type=nonnegative_int, help="run seed (default: the config's, 0)")
+    p.add_argument("--n-envs", type=positive_int, help="envs collecting in parallel (default 2)")
+    p.add_argument("--eval-every", type=nonnegative_int,
+                   help="env steps between evaluations on maps/val (0 = never)")  # fmt: skip
     p.add_argument("--device", help="where the learner trains: cpu (default), cuda, cuda:N, or auto "
                    "(CUDA when torch sees a GPU); the envs always run on the CPU cores")  # fmt: skip
     p.add_argument("--executor", choices=["local", "ray"],
                    help="where the envs run: local worker processes (default) or Ray actors")  # fmt: skip
-    p.add_argument("--actors", type=int, help="--executor ray: Ray actors the envs are split over "
+    p.add_argument("--actors", type=positive_int, help="--executor ray: Ray actors the envs are split over "
                    "(default one per env; --n-envs sets the envs)")  # fmt: skip
     p.add_argument("--address", help="--executor ray: the cluster (HEAD:6379; default a local Ray)")
     p.set_defaults(fn=cmd_train)
 
-    p = sub.add_parser(
+    p = command(
+        sub,
         "ablate",
+        "fireugv ablate --configs configs/paper.yaml configs/no_per.yaml --seeds 0 1 2 "
+        "--out runs/ablate --parallel 2 --eval-maps maps/test",
         help="train a grid of presets x seeds (parallel, resumable), evaluate it, report per variant",
         description="Train every preset x seed into OUT/<preset stem>_s<seed>/. Rerunning the same "
         "command skips finished runs, resumes unfinished ones from their last checkpoint and starts "
@@ -300,14 +427,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--configs", nargs="+", required=True, metavar="YAML",
                    help="run presets, one variant each (configs/paper.yaml configs/no_per.yaml ...)")  # fmt: skip
-    p.add_argument(
-        "--seeds", nargs="+", type=int, default=[0], metavar="S", help="run seeds (default: 0)"
-    )
+    p.add_argument("--seeds", nargs="+", type=nonnegative_int, default=[0], metavar="S",
+                   help="run seeds (default: 0)")  # fmt: skip
     p.add_argument("--out", default="runs/ablate", help="grid folder")
-    p.add_argument("--steps", type=int, metavar="N",
+    p.add_argument("--steps", type=positive_int, metavar="N",
                    help="env steps of every run (default: each preset's); part of a run's identity: "
                    "a larger value resumes finished runs to it")  # fmt: skip
-    p.add_argument("--parallel", type=int, default=1, metavar="K",
+    p.add_argument("--parallel", type=positive_int, default=1, metavar="K",
                    help="runs at once on this machine (default 1); each run has train.n_envs env "
                    "workers and its learner, so K x (n_envs + 1) processes share the cores")  # fmt: skip
     p.add_argument("--executor", choices=["local", "ray"], default="local",
@@ -318,18 +444,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--eval-maps", metavar="MAPS",
                    help="also evaluate each run's best.pt (last.pt without one) on these maps")  # fmt: skip
-    p.add_argument("--eval-episodes", type=int, default=10, metavar="N")
-    p.add_argument("--eval-seed", type=int, default=0, metavar="S",
+    p.add_argument("--eval-episodes", type=positive_int, default=10, metavar="N")
+    p.add_argument("--eval-seed", type=nonnegative_int, default=0, metavar="S",
                    help="episode i uses seed S + i, for every run")  # fmt: skip
     p.set_defaults(fn=cmd_ablate)
 
-    p = sub.add_parser("replay", help="open an episode recording (.rrd) in the Rerun viewer")
+    p = command(sub, "replay", "fireugv replay out/eval/astar_ep000.rrd",
+                help="open an episode recording (.rrd) in the Rerun viewer")  # fmt: skip
     p.add_argument("file", help=".rrd file written by --record")
     p.set_defaults(fn=cmd_replay)
 
-    p = sub.add_parser(
-        "bench", help="run a benchmark from benchmarks/ (e.g. `fireugv bench world --json x.json`)"
-    )
+    p = command(sub, "bench", "fireugv bench world --json out/bench_world.json",
+                help="run a benchmark from benchmarks/ (e.g. `fireugv bench world --json x.json`)")  # fmt: skip
     p.add_argument("name", choices=["world", "slam", "fusion", "env", "agent", "searcher"],
                    help="benchmarks/bench_NAME.py: world (sim and sensor timings), slam, fusion "
                    "(detection quality), env (env steps/s per variant and per-stage profile), agent "
@@ -341,12 +467,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run ``fireugv ARGV``; the exit code: 0 done, 1 a check or run that failed, 2 bad input (a
+    usage error, a ``FireUGVError``, a file that cannot be read or written), 130 interrupted."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # --help, --version (0), or a usage error argparse printed (2)
+        return exc.code if isinstance(exc.code, int) else 0
     try:
         return int(args.fn(args) or 0)
-    except FireUGVError as exc:
+    except (FireUGVError, OSError) as exc:  # OSError: a folder that cannot be written, a full disk
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

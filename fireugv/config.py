@@ -333,7 +333,7 @@ class ObservationConfig:
     """how a heat-crop pixel reads the grid: "linear" (bilinear at its centre) or "max" (bilinear
     over the grid's maximum within a pixel's half-diagonal, so a lone hot cell keeps its full heat
     in at least one pixel): "linear" 0.125 m pixels over 0.1 m cells show a fire first seen as 0-3
-    pixels at A*'s threshold (results/policy_trace)"""
+    pixels at A*'s threshold (results/diagnostics/policy_trace)"""
     border_search: bool = False
     """mark on the heat crop's border the bearing at which the shortest known-free path to the
     nearest floor still to search (a frontier, or floor the camera never looked at) leaves the
@@ -596,7 +596,7 @@ class TrainConfig:
     camera_period: int = 2
     """[steps] the *training* envs' camera period (``EnvConfig.camera_period``; 0 = the env's own):
     rendering is about a third of an env step. At period 2 the heat grid detects the same fires on
-    the same trajectories, 3-7 steps later on average (``results/camera_period``); evaluation and
+    the same trajectories, 3.3-4.6 steps later on average (``results/camera_period``); evaluation and
     checkpoints keep ``env.camera_period``"""
     demo_fraction: float = 0.0
     """[-] chance that a training episode is driven by the A* baseline, its transitions stored in the

@@ -1,4 +1,4 @@
-"""A scripted drive: the main job until the learned agent exists.
+"""A scripted drive with every sensor on: the pipeline without a policy.
 
 A reactive driver that uses only raw sensors: it wanders with LiDAR obstacle avoidance, turns toward
 the hottest thermal pixel over a threshold, drives up to it and sprays when the LiDAR says it is

@@ -46,7 +46,7 @@ from .observation import ObservationBuilder
 from .perception.detector import make_detector
 from .perception.heat_grid import HeatGrid
 from .perception.registration import ThermalRegistration
-from .reward import check_reward, episode_end, reached_fire, reward
+from .reward import check_reward, episode_end, make_shaping, reached_fire, reward
 from .sim.mapfile import load_map
 from .sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
 from .sim.world import World
@@ -89,6 +89,7 @@ class FireUGVEnv(gym.Env):
                  fusion=None, pose=None, smoke=None, doors=None, carts=None):  # fmt: skip
         self.cfg = with_options(config or EnvConfig(), fusion, pose, smoke, doors, carts)
         check_reward(self.cfg.reward)
+        self.shaping = make_shaping(self.cfg.reward)  # the progress term of reward.shaping
         self.render_mode = render_mode
         c = self.cfg
         self.specs = [
@@ -145,7 +146,8 @@ class FireUGVEnv(gym.Env):
             else self.occupancy.new_cells
         )
         new_area = fresh * self.occupancy.spec.resolution**2
-        total, terms = reward(before, self.truth, self.cfg.reward, self.distance, new_area)
+        total, terms = reward(before, self.truth, self.cfg.reward, self.distance, new_area,
+                              self.shaping)  # fmt: skip
         terminated, truncated = episode_end(self.truth, self.cfg.max_steps)
         self._record(self.truth)
         return obs, total, terminated, truncated, self._info(terms)
@@ -192,9 +194,10 @@ class FireUGVEnv(gym.Env):
         return obs.as_dict()
 
     def _fire_distance(self, index: int):
-        """The reward's distance to a fire: None (the straight line) or, for geodesic shaping, path
-        lengths around the map's static obstacles (the graph built once per map, fields per episode)."""
-        if self.cfg.reward.shaping != "geodesic":
+        """The reward's distance to a fire: None (the straight line) or, for a shaping on path
+        distances (``path_distance``: geodesic), path lengths around the map's static obstacles (the
+        graph built once per map, fields per episode)."""
+        if not self.shaping.path_distance:
             return None
         if index not in self._paths:
             self._paths[index] = GeodesicDistance(

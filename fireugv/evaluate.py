@@ -17,19 +17,28 @@ presets (``HEURISTICS``): ``astar`` (the paper's baseline: frontier exploration)
 (the camera-viewpoint searcher), and labelled ground-truth variants for measuring the task's
 parts: ``astar_fires`` (``astar`` with the true fires painted into its heat belief) and ``oracle``
 (the true building, fires and pose: the task's ceiling; ``fireugv.oracle``).
+
+The policies and every map are checked in the calling process first (``check_maps``); the episodes
+then run in ``workers`` processes (``fireugv.executors.ProcessPool``), and the first that fails, or
+whose worker dies, ends the evaluation with its error.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
+from contextlib import closing
 from pathlib import Path
 
 import numpy as np
 
 from .config import EnvConfig
 from .errors import FireUGVError
+from .figures import save_figure
+
+log = logging.getLogger(__name__)
 
 HEURISTICS = {  # name -> (HeuristicConfig preset, belief source: fireugv.oracle.SOURCES)
     "astar": ("default", "sensors"),
@@ -56,10 +65,43 @@ def make_policy(name: str, seed: int):
         from .agent.policy import DQNPolicy
 
         return DQNPolicy(name, seed=seed)
+    if Path(name).is_dir():
+        raise FireUGVError(
+            f"--policy {name}: a folder; pass a checkpoint in it (a run's best.pt or "
+            "checkpoints/last.pt)"
+        )
     raise FireUGVError(
         f"--policy {name!r}: expected one of {', '.join(POLICIES)}, a checkpoint .pt, or a "
         "HeuristicConfig .yaml"
     )
+
+
+def check_maps(maps, what: str = "--maps", robot_radius: float = 0.25) -> list[Path]:
+    """The map files of ``maps`` (a folder of YAMLs, one YAML, or a list of either), each loaded and
+    validated here, so that bad input is one clear error before any worker starts.
+
+    Raises
+    ------
+    FireUGVError : naming ``what`` (the option or field the maps came from) and the path, for a path
+        that does not exist or a folder without ``*.yaml``; ``MapError`` for a malformed map.
+    """
+    from .sim.mapfile import load_map
+
+    files: list[Path] = []
+    for m in map(Path, maps if isinstance(maps, (list, tuple)) else [maps]):
+        if m.is_dir():
+            found = sorted(m.glob("*.yaml"))
+            if not found:
+                raise FireUGVError(f"{what} {m}: a folder with no map files (*.yaml) in it")
+            files.extend(found)
+        elif m.is_file():
+            files.append(m)
+        else:
+            where = "" if m.is_absolute() else f" (relative to the current folder {Path.cwd()})"
+            raise FireUGVError(f"{what} {m}: no such map file or folder{where}")
+    for f in files:
+        load_map(f, robot_radius)
+    return files
 
 
 def heuristic_file(path: str):
@@ -231,29 +273,31 @@ def evaluate(policies: list[str], maps, episodes: int, seed: int, out: str | Pat
     ``record``: True writes a Rerun recording of every episode, an int K of each policy's first K."""
     from tqdm import tqdm
 
+    from .executors import Failure, InlinePool, ProcessPool
+
+    for name, v in (("episodes", episodes), ("workers", workers)):
+        if v < 1:
+            raise FireUGVError(f"--{name}: expected a positive integer, got {v}")
+    cfg = config or EnvConfig()
     for p in policies:
         make_policy(p, 0)  # fail fast on a bad name
+    check_maps(maps, robot_radius=cfg.sim.robot.radius)  # here, not in a worker
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    cfg = config or EnvConfig()
     jobs = [{"policy": p, "maps": str(maps), "seed": seed + i, "episode": i, "config": cfg,
              "record": str(out / f"{Path(p).stem}_ep{i:03d}.rrd") if record is True or i < int(record) else None}
             for p in policies for i in range(episodes)]  # fmt: skip
     bar = tqdm(total=len(jobs), desc="episodes", unit="ep", disable=not progress)
-    if workers > 1:
-        import multiprocessing as mp
-
-        with mp.get_context("spawn").Pool(workers, initializer=_one_thread) as pool:
-            done = []
-            for r in pool.imap_unordered(run_episode, jobs):
-                done.append(r)
-                bar.update(1)
-    else:
-        done = []
-        for j in jobs:
-            done.append(run_episode(j))
+    pool = ProcessPool(workers, initializer=_one_thread) if workers > 1 else InlinePool()
+    done = []
+    with closing(pool.map(run_episode, jobs)) as results, bar:
+        for job, r in results:  # the first failure ends the pool: its workers stop
+            if isinstance(r, Failure):
+                log.debug("%s", r.traceback)
+                raise FireUGVError(f"{job['policy']} episode {job['episode']} (seed {job['seed']}) "
+                                   f"failed: {r.error}")  # fmt: skip
+            done.append(r)
             bar.update(1)
-    bar.close()
     by_policy = {
         p: sorted((e for e in done if e["policy"] == p), key=lambda e: e["seed"]) for p in policies
     }
@@ -331,7 +375,7 @@ def plots(by_policy: dict, results: dict, policies: list[str], out: Path) -> Non
         )
         ax.set_title(label)
     fig.tight_layout()
-    fig.savefig(out / "metrics.png")
+    save_figure(fig, out / "metrics.png")
     plt.close(fig)
     maps = {}
     for p, eps in by_policy.items():

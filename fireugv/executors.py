@@ -5,7 +5,9 @@ never stops the others.
 ``LocalExecutor(parallel)`` runs each job in a fresh spawned process on this machine (a job may start
 processes of its own: env workers, evaluation pools). ``RayExecutor(address)`` runs them as Ray tasks,
 each asking for ``job.cpus`` CPUs; Ray is the optional extra ``fireugv[ray]``, imported only here.
-``fn`` and the jobs must pickle (a module-level function, frozen dataclasses).
+``ProcessPool(workers, initializer)`` keeps ``workers`` processes for many short jobs (evaluation
+episodes), ``InlinePool()`` runs them here; both have the same ``map``. ``fn`` and the jobs must
+pickle (a module-level function, frozen dataclasses).
 """
 
 from __future__ import annotations
@@ -105,6 +107,100 @@ class LocalExecutor:
             for proc, _ in running.values():
                 proc.terminate()
                 proc.join()
+
+
+def _pool_worker(conn, initializer: Callable | None, fn: Callable, parent: int) -> None:
+    _exit_with_parent(parent)
+    if initializer is not None:
+        initializer()
+    while True:
+        job = conn.recv()
+        if job is None:
+            break
+        conn.send(guarded(fn, job))
+    conn.close()
+
+
+class ProcessPool:
+    """``workers`` long-lived (spawned) processes on this machine, each running ``initializer()``
+    once and then job after job: for many short jobs (evaluation episodes), where a fresh process per
+    job would spend its time on imports. Unlike ``multiprocessing.Pool`` a worker that dies, or an
+    exception that would not unpickle, never hangs the caller: it comes back as a ``Failure``, and
+    a dead worker is replaced for the jobs left."""
+
+    def __init__(self, workers: int, initializer: Callable | None = None):
+        if workers < 1:
+            raise ConfigError(f"--workers: expected >= 1, got {workers}")
+        self.workers, self.initializer = workers, initializer
+
+    def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
+        """``(job, fn(job) or Failure)`` as each job finishes; closing the iterator early stops the
+        workers."""
+        import multiprocessing as mp
+        import os
+        from multiprocessing.connection import wait
+
+        ctx = mp.get_context("spawn")
+        waiting, idle, busy = list(jobs), [], {}  # busy: connection -> its job
+        procs = {}  # connection -> its process
+
+        def start() -> None:
+            conn, child = ctx.Pipe()
+            proc = ctx.Process(target=_pool_worker, args=(child, self.initializer, fn, os.getpid()))
+            proc.start()
+            child.close()  # ours: recv sees EOF when the worker dies
+            procs[conn] = proc
+            idle.append(conn)
+
+        def died(conn) -> Failure:  # killed, out of memory, or its initializer raised
+            proc = procs.pop(conn)
+            proc.join()
+            conn.close()
+            if waiting:
+                start()  # a replacement for the jobs left
+            return Failure(f"its worker process died (exit code {proc.exitcode})")
+
+        try:
+            for _ in range(min(self.workers, len(waiting))):
+                start()
+            while waiting or busy:
+                while waiting and idle:
+                    conn, job = idle.pop(), waiting.pop(0)
+                    try:
+                        conn.send(job)
+                    except OSError:  # it died while idle
+                        yield job, died(conn)
+                        continue
+                    busy[conn] = job
+                for conn in wait(list(busy)):
+                    job = busy.pop(conn)
+                    try:
+                        value = conn.recv()
+                        idle.append(conn)
+                    except EOFError:
+                        value = died(conn)
+                    yield job, value
+        finally:  # idle workers are told to stop, busy ones (the caller stopped early) stopped
+            for conn in idle:
+                try:
+                    conn.send(None)
+                except OSError:
+                    pass
+            for conn, proc in procs.items():
+                proc.join(timeout=0 if conn in busy else 10.0)
+                if proc.is_alive():
+                    proc.terminate()
+                    proc.join()
+                conn.close()
+
+
+class InlinePool:
+    """``ProcessPool``'s interface in this process (one worker: nothing to spawn); a job that raises
+    is a ``Failure`` as there."""
+
+    def map(self, fn: Callable, jobs: Iterable) -> Iterator[tuple[object, object]]:
+        for job in jobs:
+            yield job, guarded(fn, job)
 
 
 def _import_ray():

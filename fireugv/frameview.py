@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .figures import save_figure
+
 
 def render_frames(frame, thermal, out: str | Path, title: str | None = None) -> Path:
     """Write RGB (``CameraFrame``), its depth and a ``ThermalFrame`` into one PNG at ``out``."""
@@ -29,6 +31,6 @@ def render_frames(frame, thermal, out: str | Path, title: str | None = None) -> 
     fig.tight_layout()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
+    save_figure(fig, out)
     plt.close(fig)
     return out

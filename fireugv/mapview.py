@@ -16,6 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from .figures import save_figure
 from .sim.mapfile import MapSpec
 
 WIDTH_IN = 8.0  # [in] figure width
@@ -129,7 +130,7 @@ def render_map(
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig = draw_map(spec, title=title, trajectories=trajectories, dpi=dpi)
-    fig.savefig(out, dpi=dpi, metadata={"Software": None})
+    save_figure(fig, out, dpi=dpi)
     return out
 
 

@@ -239,8 +239,11 @@ def read_recording(path: str | Path) -> dict:
     path = _check_rrd(path)
     from rerun.chunk import RrdReader
 
-    reader = RrdReader(path)
-    recordings = reader.recordings()
+    try:
+        reader = RrdReader(path)
+        recordings = reader.recordings()
+    except Exception as e:  # a truncated or foreign file: rerun says what it found
+        raise FireUGVError(f"{path}: not a readable Rerun recording ({e})") from e
     if not recordings:
         raise FireUGVError(f"{path}: expected a Rerun recording, found none in the file")
     rows: dict[str, int] = {}

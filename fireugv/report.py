@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from .figures import save_figure
+
 
 def read_csv(path: Path) -> list[dict]:
     if not path.is_file():
@@ -60,7 +62,7 @@ def learning_curve(run: str | Path, out: str | Path | None = None) -> Path:
     fig.suptitle(f"learning curve: {run.name}")
     fig.tight_layout()
     path = Path(out) if out else run / "learning_curve.png"
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
     return path
 
@@ -103,6 +105,6 @@ def seed_curves(runs: dict[str, list[str | Path]], out: str | Path, title: str =
     fig.tight_layout()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
+    save_figure(fig, out, dpi=110)
     plt.close(fig)
     return out

@@ -30,13 +30,9 @@ same epsilon/beta schedules, the same replay contents and RNG states; the rows i
 from __future__ import annotations
 
 import contextlib
-import csv
 import dataclasses
-import io
 import json
-import math
 import os
-import subprocess
 import sys
 import time
 from collections import deque
@@ -44,55 +40,19 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .config import EnvConfig, RunConfig, from_dict, to_dict
+from .checkpoint import (
+    NO_SCORE,
+    kept_best,
+    policy_dict,
+    read_checkpoint,
+    resumed_config,
+    score,
+    write_checkpoint,
+)
+from .config import EnvConfig, RunConfig, to_dict
 from .errors import ConfigError, FireUGVError
-
-NO_SCORE = (-1.0, -1.0, -math.inf)  # (extinguishing, navigation, return) before any evaluation
-# fields that may differ between a checkpoint's config and the one a run resumes with
-RESUMABLE = {"train.steps", "train.log_every", "train.eval_every", "train.eval_episodes",
-             "train.checkpoint_every", "train.collectors", "train.overlap", "train.executor",
-             "train.actors", "train.ray_address", "learner.bf16", "learner.channels_last",
-             "learner.compile", "learner.threads", "learner.device"}  # fmt: skip
-
-
-def git_commit() -> str:
-    """The source checkout's commit (``git describe --always --dirty``: -dirty marks local edits),
-    or "unknown" outside a checkout. Runs, reports and benchmarks all record it through here."""
-    try:
-        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=Path(__file__).parent,
-                             capture_output=True, text=True, timeout=5)  # fmt: skip
-        return out.stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
-def config_diff(a: dict, b: dict, prefix: str = "") -> list[str]:
-    """Dotted names of the fields where two config dicts differ."""
-    out = []
-    for k in sorted(set(a) | set(b)):
-        name = f"{prefix}{k}"
-        va, vb = a.get(k), b.get(k)
-        if isinstance(va, dict) and isinstance(vb, dict):
-            out += config_diff(va, vb, name + ".")
-        elif va != vb:
-            out.append(name)
-    return out
-
-
-def atomic_save(obj, path: Path) -> None:
-    import torch
-
-    tmp = path.with_name(path.name + ".tmp")
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """``path.write_text(text)``, atomically: a kill mid-write leaves the file as it was."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, newline="")
-    os.replace(tmp, path)
+from .runmeta import atomic_save, run_meta
+from .trainlog import CsvLog, drop_rows_after
 
 
 def training_env(cfg: RunConfig, n: int):
@@ -185,7 +145,7 @@ class Trainer:
                     "continue it or choose another --out"
                 )
             self.resume_from = last
-            cfg = self._checked_resume_config(cfg, last)
+            cfg = resumed_config(cfg, last)
         elif resume and self.out.exists() and any(self.out.iterdir()):
             raise FireUGVError(f"{self.out}: --resume given but there is no checkpoints/last.pt")
         if cfg.replay.beta_steps == 0:
@@ -216,28 +176,6 @@ class Trainer:
             raise ConfigError(f"dqn.eps_start/eps_end: expected 0 < end <= start <= 1, got "
                               f"{d.eps_start} -> {d.eps_end}")  # fmt: skip
 
-    def _checked_resume_config(self, cfg: RunConfig, last: Path) -> RunConfig:
-        from .agent.policy import load_checkpoint
-
-        saved = load_checkpoint(last)["run_config"]
-        diff = [k for k in config_diff(to_dict(saved), to_dict(cfg)) if k not in RESUMABLE]
-        if cfg.replay.beta_steps == 0:  # "the run's budget": the saved run resolved it already
-            diff = [k for k in diff if k != "replay.beta_steps"]
-        if diff:
-            raise FireUGVError(
-                f"{last}: was trained with another config; it differs in {', '.join(diff)}. "
-                "Resume with the run's own config.yaml or start a new --out"
-            )
-        # the resumable fields come from the new config (a longer budget, other speed options)
-        train = {
-            k.split(".")[1]: getattr(cfg.train, k.split(".")[1])
-            for k in RESUMABLE
-            if k.startswith("train.")
-        }
-        return dataclasses.replace(
-            saved, learner=cfg.learner, train=dataclasses.replace(saved.train, **train)
-        )
-
     def _build(self) -> None:
         import torch
 
@@ -265,60 +203,30 @@ class Trainer:
         self.out.mkdir(parents=True, exist_ok=True)
         self.ckpt_dir.mkdir(exist_ok=True)
         (self.out / "config.yaml").write_text(yaml.safe_dump(to_dict(self.cfg), sort_keys=False))
-        meta = {"version": __version__, "commit": git_commit(), "command": self.command,
-                "resumed_from": str(self.resume_from) if self.resume_from else None,
-                "python": sys.version.split()[0]}  # fmt: skip
+        meta = run_meta(self.command, self.resume_from)
         (self.out / "meta.json").write_text(json.dumps(meta, indent=2))
 
     # ------------------------------------------------------------------ checkpoints
     def _policy_dict(self) -> dict:
-        from .agent.policy import FORMAT
-
-        return {"format": FORMAT, "net": self.learner.net.state_dict(), "config": to_dict(self.cfg),
-                "step": self.step, "version": __version__, "commit": git_commit()}  # fmt: skip
+        return policy_dict(self.learner.net.state_dict(), self.cfg, self.step)
 
     def save_checkpoint(self) -> Path:
-        """Replay first, then ``last.pt`` pointing at it (each atomic), then old replays go."""
-        d = self._policy_dict()
-        replay_file = None
-        if self.cfg.train.save_replay:
-            replay_file = f"replay_{self.step:09d}.npz"
-            self.replay.save(self.ckpt_dir / replay_file)
-        d.update(learner=self.learner.state_dict(), episodes=self.episodes, demo_episodes=self.demo_episodes,
-                 restarts=self.restarts, recent=[list(x) for x in self.recent],
-                 rng=self.rng.bit_generator.state, replay_file=replay_file)  # fmt: skip
-        last = self.ckpt_dir / "last.pt"
-        atomic_save(d, last)
-        for old in self.ckpt_dir.glob("replay_*.npz"):
-            if old.name != replay_file:
-                old.unlink()
-        return last
+        """``checkpoints/last.pt`` (``fireugv.checkpoint.write_checkpoint``): the policy, the
+        learner and the loop's state, beside the replay it names."""
+        state = {"learner": self.learner.state_dict(), "episodes": self.episodes,
+                 "demo_episodes": self.demo_episodes, "restarts": self.restarts,
+                 "recent": [list(x) for x in self.recent], "rng": self.rng.bit_generator.state}  # fmt: skip
+        return write_checkpoint(self.ckpt_dir, self._policy_dict(), state, self.replay,
+                                self.cfg.train.save_replay)  # fmt: skip
 
     def _load_checkpoint(self, path: Path) -> None:
-        from .agent.policy import load_checkpoint
-
-        ck = load_checkpoint(path)
+        ck = read_checkpoint(path, self.replay)
         self.learner.load_state_dict(ck["learner"])
         self.step, self.episodes = int(ck["step"]), int(ck["episodes"])
         self.restarts = int(ck["restarts"]) + 1
         self.demo_episodes = int(ck.get("demo_episodes", 0))
         self.recent.extend(tuple(x) for x in ck["recent"])
         self.rng.bit_generator.state = ck["rng"]
-        if ck["replay_file"]:
-            f = self.ckpt_dir / ck["replay_file"]
-            if not f.is_file():
-                raise FireUGVError(f"{path}: its replay buffer {f} is missing")
-            self.replay.load(f)
-            self.replay.cut()  # the episodes it was collecting are gone: new ones start
-
-    def _kept_best(self) -> tuple:
-        """The score to beat on resume: ``best.pt``'s own. It is the one record of the best
-        evaluation (a checkpoint's copy would miss one that the killed process made after it)."""
-        from .agent.policy import load_checkpoint
-
-        if not (self.out / "best.pt").is_file():
-            return NO_SCORE
-        return _score(load_checkpoint(self.out / "best.pt")["eval"])
 
     # ------------------------------------------------------------------ the loop
     def run(self) -> dict:
@@ -331,8 +239,8 @@ class Trainer:
         if self.resume_from:
             self._load_checkpoint(self.resume_from)
             for log in ("train.csv", "eval.csv"):  # the killed stretch is logged again
-                _drop_rows_after(self.out / log, self.step)
-            self.best = self._kept_best()
+                drop_rows_after(self.out / log, self.step)
+            self.best = kept_best(self.out)
         self._write_run_files()
         c, t = self.cfg, self.cfg.train
         envs = make_envs(c, t.n_envs)
@@ -342,7 +250,7 @@ class Trainer:
         )
         prev_done = np.zeros(t.n_envs, bool)
         ep_ret = np.zeros(t.n_envs)
-        logs = _CsvLog(self.out / "train.csv", resume=self.resume_from is not None)
+        logs = CsvLog(self.out / "train.csv", resume=self.resume_from is not None)
         bar = tqdm(total=t.steps, initial=self.step, unit="step", desc="train", disable=not self.progress,
                    dynamic_ncols=True, mininterval=0.5 if sys.stderr.isatty() else 30)  # fmt: skip
         due, stats, t0, s0 = 0.0, [], time.perf_counter(), self.step  # t0, s0: the rate's window
@@ -387,7 +295,7 @@ class Trainer:
                         f"env returned a non-finite reward {rew} at step {self.step}"
                     )
                 valid = ~prev_done
-                with clock("add"), (bg.lock if bg else contextlib.nullcontext()):
+                with clock("add"), bg.lock if bg else contextlib.nullcontext():
                     self.replay.add(obs, actions, rew, next_obs, term, trunc, valid, demo)
                 n = int(valid.sum())
                 clock.steps += n
@@ -472,11 +380,11 @@ class Trainer:
         row = {"step": self.step, "nav_success": r["nav_success"], "ext_success": r["ext_success"],
                "tte_with_failures_s": r["tte_with_failures_mean"], "collisions_per_episode": r["collisions_per_episode"],
                "return": r["return_mean"]}  # fmt: skip
-        log = _CsvLog(self.out / "eval.csv", resume=True)
+        log = CsvLog(self.out / "eval.csv", resume=True)
         log.write(row)
         log.close()
-        if _score(row) > self.best:
-            self.best = _score(row)
+        if score(row) > self.best:
+            self.best = score(row)
             atomic_save(self._policy_dict() | {"eval": row}, self.out / "best.pt")
         return row
 
@@ -517,93 +425,6 @@ def _step_wait(envs, pending):
     return envs.step(pending) if pending is not None else envs.step_wait()
 
 
-def _score(row: dict) -> tuple:
-    """An ``eval.csv`` row's rank: extinguishing, then navigation success; return breaks ties."""
-    return (row["ext_success"], row["nav_success"], row["return"])
-
-
-def _drop_rows_after(path: Path, step: int) -> None:
-    """Rewrite the CSV log ``path`` without its rows past ``step``.
-
-    A run killed between checkpoints logged rows after its last one; resumed from it, the run logs
-    those steps again, so without this they would appear twice, the later copies from another
-    history."""
-    _rewrite_rows(path, lambda rows, col: [r for r in rows if int(float(r[col])) <= step])
-
-
-def mend_log(path: str | Path) -> int:
-    """Drop the rows of lost stretches from a CSV log written before resumes cut them; returns how
-    many. A row whose step is not past the row before it starts the history that went on, so the
-    rows before it from that step on are the stretch lost with the killed process."""
-
-    def mended(rows, col):
-        out = []
-        for r in rows:
-            while out and int(float(out[-1][col])) >= int(float(r[col])):
-                out.pop()
-            out.append(r)
-        return out
-
-    return _rewrite_rows(Path(path), mended)
-
-
-def _rewrite_rows(path: Path, change) -> int:
-    """Rewrite the CSV ``path`` (atomically) with ``change(rows, step column)``'s rows, when they
-    differ; returns how many rows went. Rows cut short by a kill are dropped."""
-    if not path.exists():
-        return 0
-    with path.open(newline="") as fh:
-        lines = list(csv.reader(fh))
-    if len(lines) < 2:
-        return 0
-    head, rows = lines[0], [r for r in lines[1:] if len(r) == len(lines[0])]
-    kept = change(rows, head.index("step"))
-    if len(kept) == len(lines) - 1:
-        return 0
-    text = io.StringIO()
-    csv.writer(text).writerows([head, *kept])
-    atomic_write_text(path, text.getvalue())
-    return len(lines) - 1 - len(kept)
-
-
-class _CsvLog:
-    """Rows appended to a CSV (and to TensorBoard when it is installed)."""
-
-    def __init__(self, path: Path, resume: bool):
-        self.path, self.fh, self.writer = path, None, None
-        self.append = resume and path.exists()
-        self.tb = None
-        try:
-            from torch.utils.tensorboard import SummaryWriter
-
-            self.tb = SummaryWriter(str(path.parent / "tb"))
-        except ImportError:
-            pass
-
-    def write(self, row: dict) -> None:
-        if self.fh is None:
-            fields = list(row)
-            if self.append:  # the file's own columns (a run resumed by an older version has fewer)
-                with self.path.open(newline="") as fh:
-                    fields = next(csv.reader(fh), None) or fields
-            self.fh = self.path.open("a" if self.append else "w", newline="")
-            self.writer = csv.DictWriter(self.fh, fieldnames=fields, extrasaction="ignore")
-            if not self.append:
-                self.writer.writeheader()
-        self.writer.writerow(row)
-        self.fh.flush()
-        if self.tb is not None:
-            for k, v in row.items():
-                if k != "step":
-                    self.tb.add_scalar(f"{self.path.stem}/{k}", v, row["step"])
-
-    def close(self) -> None:
-        if self.fh is not None:
-            self.fh.close()
-        if self.tb is not None:
-            self.tb.close()
-
-
 def load_run_config(path: str | Path | None, overrides: dict | None = None) -> RunConfig:
     """``configs/*.yaml`` (fields of ``RunConfig``) applied to the defaults, then ``overrides``."""
     from .config import load_config, override
@@ -612,4 +433,4 @@ def load_run_config(path: str | Path | None, overrides: dict | None = None) -> R
     return override(cfg, overrides or {}, "overrides")
 
 
-__all__ = ["Trainer", "load_run_config", "config_diff", "from_dict"]
+__all__ = ["Trainer", "load_run_config"]

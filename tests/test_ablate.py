@@ -123,9 +123,9 @@ def test_a_rerun_skips_finished_runs_and_resumes_unfinished_ones(grid, tiny_maps
     assert [(r["step"], r["action"]) for r in rep["runs"]] == [(60, "skip"), (80, "resume")]
 
 
-def test_wall_clock_counts_while_a_run_trains_so_a_killed_session_keeps_its_time(tmp_path):
-    """The count reached ablate.json during the session, not only at its end (a session killed
-    mid-run never reaches the end), and a resumed session adds to the earlier sessions' count."""
+def test_wall_clock_counts_while_a_run_trains_so_a_killed_process_keeps_its_time(tmp_path):
+    """The count reached ablate.json while the process trained, not only at its end (a process
+    killed mid-run never reaches the end), and a resumed process adds to the earlier count."""
     run = tmp_path / "run"
     run.mkdir()
     (run / "ablate.json").write_text(json.dumps({"wall_s": 1000.0}))

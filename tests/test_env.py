@@ -13,7 +13,7 @@ import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.config import EnvConfig, RewardConfig
 from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
-from fireugv.reward import episode_end, reward
+from fireugv.reward import GeodesicProgress, StepProgress, episode_end, make_shaping, reward
 from fireugv.sim.world import World
 from fireugv.types import Action
 
@@ -97,6 +97,20 @@ def test_reward_progress_toward_fire(world):
     before = world.truth()
     _, terms = reward(before, world.step(Action.FORWARD), geo)
     assert terms["progress"] < 0
+
+
+def test_each_shaping_name_gives_its_class_and_another_is_refused():
+    for name, cls, paths in (("paper", StepProgress, False), ("geodesic", GeodesicProgress, True)):
+        shaping = make_shaping(RewardConfig(shaping=name))
+        assert type(shaping) is cls and shaping.path_distance is paths
+    paper = make_shaping(RewardConfig(progress=1.0, progress_epsilon=0.01))
+    assert paper(3.0, 2.5) == 1.0 and paper(3.0, 2.995) == 0.0 and paper(np.inf, 2.0) == 0.0
+    geo = make_shaping(RewardConfig(shaping="geodesic", progress=2.0, gamma=0.5))
+    assert geo(3.0, 2.0) == 2.0 * (3.0 - 0.5 * 2.0) and geo(3.0, np.inf) == 0.0
+    with pytest.raises(ConfigError, match="env.reward.shaping: 'euclid' is not one of paper"):
+        make_shaping(RewardConfig(shaping="euclid"))
+    with pytest.raises(ConfigError, match="env.reward.shaping"):
+        gym.make("FireUGV-v0", maps=MAP, config=EnvConfig(reward=RewardConfig(shaping="euclid")))
 
 
 def test_reward_collision(world):

@@ -153,7 +153,7 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     assert (out / "main" / "learning_curves.png").stat().st_size > 1000
     report = (out / "README.md").read_text()
     assert "old" not in report and "A* baseline" in report and report.endswith("prose\n")
-    # today's code gives a stored evaluation's episodes; a changed outcome is named
+    # the current code gives a stored evaluation's episodes; a changed outcome is named
     stored = out / "main" / "astar_map_default"
     assert (
         script(

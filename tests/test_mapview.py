@@ -69,3 +69,30 @@ def test_importing_the_generator_leaves_matplotlib_alone():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert out.stdout.strip() == "False", out.stderr
+
+
+def test_figures_are_palette_pngs_that_look_like_the_plot(tmp_path):
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from fireugv.figures import save_figure
+
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0, 1, 2], [0, 1, 0], color="tab:orange", lw=3)
+    ax.fill_between([0, 1, 2], 0, [0.5, 0.2, 0.4], color="tab:blue", alpha=0.3)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80)
+    save_figure(fig, tmp_path / "f.png", dpi=80)
+    plt.close(fig)
+    with Image.open(tmp_path / "f.png") as im:
+        assert im.mode == "P"
+        ours = np.asarray(im.convert("RGB"), dtype=float)
+    with Image.open(io.BytesIO(buf.getvalue())) as im:
+        plain = np.asarray(im.convert("RGB"), dtype=float)
+    assert ours.shape == plain.shape
+    assert np.abs(ours - plain).mean() < 2.0 and np.abs(ours - plain).max() < 40

@@ -11,13 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.stats import chisquare
 
-from fireugv.agent.replay import (
-    MinTree,
-    PrioritizedReplay,
-    SumTree,
-    UniformReplay,
-    make_replay,
-)
+from fireugv.agent.replay import PrioritizedReplay, UniformReplay, make_replay
+from fireugv.agent.segment_tree import MinTree, SumTree
 
 S = 4  # grid side in most tests: the storage does not care
 EPS = 1e-6

@@ -10,7 +10,7 @@ import torch
 
 from fireugv.agent.dqn import DQNLearner
 from fireugv.agent.policy import FORMAT, DQNPolicy
-from fireugv.agent.shield import ForwardShield
+from fireugv.agent.shield import ForwardShield, NoShield, shield_for
 from fireugv.config import DQNConfig, RunConfig, override, to_dict
 from fireugv.types import Action
 
@@ -47,6 +47,22 @@ def test_random_actions_are_uniform_over_the_allowed_ones():
     a = ForwardShield.random_actions(allowed, np.random.default_rng(0))
     counts = np.bincount(a, minlength=5)
     assert counts[0] == 0 and np.all(np.abs(counts[1:] / 20000 - 0.25) < 0.02)
+
+
+def test_no_shield_allows_every_action_and_masks_nothing():
+    s = shield_for(DQNConfig(), 64, 0.125)
+    assert isinstance(s, NoShield) and isinstance(shield_for(SHIELDED, 64, 0.125), ForwardShield)
+    wall = grids(crop(0.4), crop(), crop(0.1, value=255))  # an obstacle right ahead blocks nothing
+    assert not s.forward_blocked(wall[:, 0]).any()
+    assert s.allowed(wall).tolist() == [[True] * 5] * 3
+    a = s.random_actions(np.ones((20000, 5), bool), np.random.default_rng(0))
+    counts = np.bincount(a, minlength=5)
+    assert np.all(np.abs(counts / 20000 - 0.2) < 0.02)  # uniform over all five
+    # the unshielded learner acts as it would without any mask: greedy FORWARD into the wall
+    learner = DQNLearner(DQNConfig(), grid=64)
+    _forward_loving(learner)
+    vel = np.zeros((3, 2), np.float32)
+    assert learner.act(wall, vel, 0.0, np.random.default_rng(0)).tolist() == [Action.FORWARD] * 3
 
 
 def _forward_loving(learner: DQNLearner) -> None:

@@ -12,9 +12,10 @@ import torch
 import yaml
 
 from fireugv.agent.policy import DQNPolicy, load_checkpoint
+from fireugv.checkpoint import config_diff
 from fireugv.config import RunConfig, override
 from fireugv.errors import ConfigError, FireUGVError
-from fireugv.train import Trainer, config_diff, load_run_config
+from fireugv.train import Trainer, load_run_config
 
 TINY_MAP = {
     "name": "tiny_corridor",
@@ -226,8 +227,8 @@ def test_dqn_learns_the_tiny_task_better_than_random(tiny, tmp_path):
 
 
 def test_an_error_while_workers_step_ends_the_run_instead_of_hanging(tiny, tmp_path, monkeypatch):
-    """An exception between step_async and step_wait (in the learner) used to leave close() waiting
-    for the pending step forever; now the workers are terminated and the error surfaces."""
+    """An exception between step_async and step_wait (in the learner) must not leave close()
+    waiting for the pending step forever: the workers are terminated and the error surfaces."""
     import signal
 
     import fireugv.agent.dqn as dqn

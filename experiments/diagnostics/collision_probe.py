@@ -47,7 +47,9 @@ def main() -> None:
         obs_cfg = pol.config.env.observation
         if args.shield_start is not None:  # act with this shield instead of the policy's own
             pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell, start=args.shield_start)
-        shield = pol.shield or ForwardShield(obs_cfg.size, obs_cfg.cell)
+        shield = pol.shield  # a policy without one is read through the default forward shield
+        if not isinstance(shield, ForwardShield):
+            shield = ForwardShield(obs_cfg.size, obs_cfg.cell)
         env = env or gym.make("FireUGV-v0", maps=args.maps, config=pol.config.env)
         obs, info = env.reset(seed=seed)
         hits = collections.Counter()

@@ -11,7 +11,7 @@ demonstration transitions the policy was trained on. A policy that matches A* fa
 replay's states than on fresh ones has learned those states, not the rule behind them. Part of the
 gap is A*'s own memory (its plan, its stuck counter), which no single observation shows. ``--astar``
 sets ``HeuristicConfig`` fields, to compare with the A* that made a run's demonstrations
-(``sight=0,spray_patience=0`` for runs before session 5's sight lines). maps/test is refused.
+(``sight=0,spray_patience=0`` for a run whose demonstrator had no sight lines). maps/test is refused.
 """
 
 from __future__ import annotations
@@ -96,7 +96,7 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--seed", type=int, default=5000)
     ap.add_argument("--astar", default="", metavar="FIELD=VALUE[,...]",
                     help="the A*'s HeuristicConfig fields, as the run's demonstrator had them "
-                    "(sight=0,spray_patience=0: session 4's A*)")  # fmt: skip
+                    "(sight=0,spray_patience=0: A* without sight lines)")  # fmt: skip
     ap.add_argument("--json", help="also write the numbers here")
     args = ap.parse_args(argv)
     if held_out(args.maps):

@@ -11,9 +11,9 @@ spawns) and prints one line per episode: map, steps, return, how often each acti
 whether it reached a fire, fires put out, collisions, the sum of each reward term, and when its heat
 grid first held a fire (a cell at A*'s ``heat_threshold``) with the path distance to the nearest
 burning fire then, its least afterwards and at the end: whether a failure is not finding a fire or
-not going to one it found. This is how the failure cases in ``results/README.md``,
-``results/dev_runs/`` and ``results/policy_trace/`` were read (standing still, left-right
-dithering, spraying in place, driving away from a fire it had seen). ``--shield`` puts the forward shield
+not going to one it found. The failure cases in ``results/README.md``,
+``results/deviations/`` and ``results/diagnostics/policy_trace/`` come from it (standing still,
+left-right dithering, spraying in place, driving away from a fire it had seen). ``--shield`` puts the forward shield
 (``fireugv.agent.shield``) on a policy trained without one, to see what the shield alone changes.
 """
 

@@ -1,4 +1,4 @@
-"""Does today's code give a stored evaluation's episodes? Reruns its first N episodes and compares.
+"""Does the current code give a stored evaluation's episodes? Reruns its first N episodes and compares.
 
     python experiments/diagnostics/same_episodes.py results/main/astar_map_default [results/main/main_s2 ...] --episodes 4
 

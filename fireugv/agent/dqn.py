@@ -39,7 +39,9 @@ def resolve_device(name: str) -> torch.device:
     try:
         dev = torch.device(name)
     except (RuntimeError, ValueError) as e:
-        raise ConfigError(f"learner.device: {name!r} is no device; expected cpu, cuda, cuda:N or auto") from e
+        raise ConfigError(
+            f"learner.device: {name!r} is no device; expected cpu, cuda, cuda:N or auto"
+        ) from e
     if dev.type not in ("cpu", "cuda"):
         raise ConfigError(f"learner.device: {name!r}; expected cpu, cuda, cuda:N or auto")
     if dev.type == "cuda":
@@ -47,7 +49,9 @@ def resolve_device(name: str) -> torch.device:
             raise ConfigError(f"learner.device: {name!r}, but torch {torch.__version__} sees no CUDA GPU "
                               "here (use cpu or auto)")  # fmt: skip
         if dev.index is not None and dev.index >= torch.cuda.device_count():
-            raise ConfigError(f"learner.device: {name!r}, but there are {torch.cuda.device_count()} GPUs")
+            raise ConfigError(
+                f"learner.device: {name!r}, but there are {torch.cuda.device_count()} GPUs"
+            )
     return dev
 
 
@@ -56,7 +60,7 @@ class DQNLearner:
                  grid: int = 64, seed: int = 0, cell: float = 0.125):  # fmt: skip
         self.cfg, self.speed = cfg, speed or LearnerConfig()
         self.device = resolve_device(self.speed.device)
-        self.shield = shield_for(cfg, grid, cell)  # None: every action always allowed
+        self.shield = shield_for(cfg, grid, cell, n_actions)  # NoShield: every action allowed
         with torch.random.fork_rng():  # seeded initialisation, torch's global stream left as it was
             torch.manual_seed(seed)
             self.net = QNetwork(n_actions, grid, cfg.hidden, cfg.dueling)
@@ -86,22 +90,16 @@ class DQNLearner:
     def act(self, grid: np.ndarray, velocity: np.ndarray, epsilon: float,
             rng: np.random.Generator, net=None) -> np.ndarray:  # fmt: skip
         """Epsilon-greedy actions [B] (int64): greedy from the online net (or ``net``), random with
-        ``epsilon``; with the shield, both among the allowed actions only."""
+        ``epsilon``; both among the actions the shield allows."""
         q = self.q_values(grid, velocity, net)
-        allowed = None if self.shield is None else self.shield.allowed(grid)
-        greedy = (q if allowed is None else np.where(allowed, q, -np.inf)).argmax(axis=1)
+        allowed = self.shield.allowed(grid)
+        greedy = np.where(allowed, q, -np.inf).argmax(axis=1)
         explore = rng.random(len(greedy)) < epsilon
-        return np.where(explore, self._random(allowed, len(greedy), rng), greedy)
+        return np.where(explore, self.shield.random_actions(allowed, rng), greedy)
 
     def random_actions(self, grid: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """Uniformly random actions [B] (the warm-up's), among the allowed ones with the shield."""
-        allowed = None if self.shield is None else self.shield.allowed(grid)
-        return self._random(allowed, len(grid), rng)
-
-    def _random(self, allowed: np.ndarray | None, n: int, rng: np.random.Generator) -> np.ndarray:
-        if allowed is None:
-            return rng.integers(self.net.n_actions, size=n)
-        return self.shield.random_actions(allowed, rng)
+        """Uniformly random actions [B] (the warm-up's), among those the shield allows."""
+        return self.shield.random_actions(self.shield.allowed(grid), rng)
 
     # ------------------------------------------------------------------ learning
     def update(self, batch) -> dict:
@@ -114,12 +112,12 @@ class DQNLearner:
         r = self._to(np.asarray(batch.reward, dtype=np.float32))
         disc = self._to(np.asarray(batch.discount, dtype=np.float32))
         w = self._to(np.asarray(batch.weights, dtype=np.float32))
-        allowed = None if self.shield is None else self._to(self.shield.allowed(batch.next_grid))
+        allowed = self._to(self.shield.allowed(batch.next_grid))
         with torch.no_grad(), self._autocast():
             q_next = self._target(s2, v2)
             chooser = self._net(s2, v2) if c.double else q_next
-            if allowed is not None:  # the next state's max over the actions the shield allows
-                chooser = chooser.masked_fill(~allowed, -torch.inf)
+            # the next state's max over the actions the shield allows
+            chooser = chooser.masked_fill(~allowed, -torch.inf)
             pick = chooser.argmax(dim=1, keepdim=True)
             y = r + disc * q_next.gather(1, pick).squeeze(1)
         with self._autocast():
@@ -141,7 +139,9 @@ class DQNLearner:
         self.optim.step()
         self.updates += 1
         # one copy to the host per update (the priorities need the TD errors): the scalars with it
-        scalars = torch.stack([loss.detach(), q.detach().mean(), grad_norm.detach(), margin.detach()])
+        scalars = torch.stack(
+            [loss.detach(), q.detach().mean(), grad_norm.detach(), margin.detach()]
+        )
         host = torch.cat([scalars.float(), td.detach().abs().float()]).cpu().numpy()
         loss_v = float(host[0])
         if not np.isfinite(loss_v):
@@ -184,7 +184,9 @@ class DQNLearner:
 
     def _autocast(self, device: torch.device | None = None):
         if self.speed.bf16:
-            return torch.autocast((self.device if device is None else device).type, dtype=torch.bfloat16)
+            return torch.autocast(
+                (self.device if device is None else device).type, dtype=torch.bfloat16
+            )
         return nullcontext()
 
 

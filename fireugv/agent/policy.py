@@ -84,8 +84,6 @@ class DQNPolicy:
             if not np.all(np.isfinite(x)):
                 raise FireUGVError(f"DQNPolicy: the observation's {name} holds NaN or inf")
         if self.rng.random() < self.epsilon:
-            if self.shield is None:
-                return int(self.rng.integers(5))
             return int(self.shield.random_actions(self.shield.allowed(grid), self.rng)[0])
         return int(self.greedy(grid, vel)[0])
 
@@ -94,6 +92,5 @@ class DQNPolicy:
         among those the shield allows."""
         with torch.no_grad():
             q = self.net(torch.from_numpy(grid), torch.from_numpy(velocity)).numpy()
-        if self.shield is not None:
-            q = np.where(self.shield.allowed(grid), q, -np.inf)
+        q = np.where(self.shield.allowed(grid), q, -np.inf)
         return q.argmax(axis=1)

@@ -8,6 +8,9 @@ FORWARD; the agent then picks among the other four actions, greedy or at random 
 Alshiekh et al. 2018). The mask depends on the observation alone, so the learner applies the same one
 to the next state of a replayed transition (its target's max ranges over allowed actions only) and a
 trained policy needs nothing but its observation.
+
+``NoShield`` is the degenerate case (``dqn.shield`` off): every action allowed, FORWARD never
+blocked, random actions uniform over all of them, so acting and the learner have one code path.
 """
 
 from __future__ import annotations
@@ -50,9 +53,31 @@ class ForwardShield:
         return u.argmax(axis=1).astype(np.int64)
 
 
-def shield_for(cfg, size: int, cell: float) -> ForwardShield | None:
-    """The shield of a ``DQNConfig`` (``None`` when ``cfg.shield`` is off)."""
+class NoShield:
+    """No shield: ``allowed(grid)`` is True for every action of every observation."""
+
+    def __init__(self, n_actions: int = 5):
+        self.n_actions = n_actions
+
+    def forward_blocked(self, occupancy: np.ndarray) -> np.ndarray:
+        """bool [B]: all False, for occupancy crops uint8 [B, G, G]."""
+        return np.zeros(len(occupancy), dtype=bool)
+
+    def allowed(self, grid: np.ndarray) -> np.ndarray:
+        """bool [B, |A|], all True, for observation grids uint8 [B, 2, G, G]."""
+        return np.ones((len(grid), self.n_actions), dtype=bool)
+
+    @staticmethod
+    def random_actions(allowed: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """int64 [B]: one action per row of ``allowed`` (bool [B, |A|]), uniformly among all
+        ``|A|`` (one ``rng.integers`` draw per row)."""
+        return rng.integers(allowed.shape[1], size=len(allowed))
+
+
+def shield_for(cfg, size: int, cell: float, n_actions: int = 5) -> ForwardShield | NoShield:
+    """The shield of a ``DQNConfig``: a ``ForwardShield`` for an ego crop of ``size`` cells of
+    ``cell`` metres when ``cfg.shield`` is on, else ``NoShield``."""
     if not cfg.shield:
-        return None
+        return NoShield(n_actions)
     return ForwardShield(size, cell, cfg.shield_ahead, cfg.shield_half_width, cfg.shield_start,
-                         cfg.shield_occupied_u8)  # fmt: skip
+                         cfg.shield_occupied_u8, n_actions)  # fmt: skip

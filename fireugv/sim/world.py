@@ -1,14 +1,15 @@
 """The simulated building: one PyBullet client holding walls, doors, carts, fires, heat sources,
 smoke and the robot, stepped once per action.
 
-``World.step`` returns a ``GroundTruth`` snapshot (for reward, metrics and tests). Sensors
-(``fireugv.sim.sensors``) read the world to make what a real robot would measure.
+``World.reset`` draws the episode's fires and the robot's start (``fireugv.sim.episodes``) from
+named random streams of its seed; ``World.step`` returns a ``GroundTruth`` snapshot (for reward,
+metrics and tests). Sensors (``fireugv.sim.sensors``) read the world to make what a real robot
+would measure.
 """
 
 from __future__ import annotations
 
 import logging
-import math
 import zlib
 
 import cv2
@@ -22,6 +23,7 @@ from ..grid import GridSpec
 from ..types import Action, GroundTruth
 from .actors import Cart, Door
 from .bodies import compound_boxes, new_client, static_box
+from .episodes import EpisodeSampler, actor_exclusion
 from .fire import FireModel, flame_rgba, spray_exposure
 from .mapfile import MapSpec
 from .robot import Robot
@@ -35,11 +37,6 @@ FLOOR_RGBA = (0.45, 0.43, 0.40, 1.0)
 CEILING_RGBA = (0.85, 0.85, 0.83, 1.0)
 HEAT_RGBA = {"radiator": (0.92, 0.92, 0.90, 1.0), "machinery": (0.35, 0.42, 0.50, 1.0)}
 SMOKE_WALL_FRACTION = 0.5
-MAX_DRAWS = 200  # rejection-sampling tries for fire and spawn placement
-FIRE_GAP = 0.5  # [m] least distance between two fires' edges
-NEAR_SPAWN_MARGIN = (
-    0.15  # [m] beyond the robot's radius: a near-fire spawn keeps this clear of obstacles
-)
 
 
 class World:
@@ -78,7 +75,8 @@ class World:
         self._shape_cache: dict[int, tuple[int, int]] = {}
         self._flame_rgba: list[tuple] = []
         self.smoke = self._build_smoke()
-        self._fire_cells, self._spawn_cells = self._candidate_cells(self._actor_exclusion())
+        actors = actor_exclusion(self.carts, self.doors, spec)  # no fire or spawn there
+        self.sampler = EpisodeSampler(spec, self.cfg, actors, self.static_occupancy())
         self.temperature = np.full(64, wcfg.ambient, dtype=np.float32)  # [degC] by body id + 1
         # [0-255 RGB] colour of self-luminous bodies (burning flames) by body id + 1; -1 = lit normally
         self.glow = np.full((64, 3), -1.0, dtype=np.float32)
@@ -86,7 +84,6 @@ class World:
             self._set_temperature(body, t)
         self._root = np.random.SeedSequence(0)
         self._truth: GroundTruth | None = None
-        self._paths = None  # path lengths round the static building, for near-fire spawns
 
     # ---------------------------------------------------------------- building
     def _build_static(self) -> None:
@@ -123,30 +120,6 @@ class World:
         fine = self.spec.occupancy.astype(np.float32)
         share = cv2.resize(fine, (sg.width, sg.height), interpolation=cv2.INTER_AREA)
         return SmokeField(sg, share > SMOKE_WALL_FRACTION, self.spec.smoke, self.cfg.smoke)
-
-    def _actor_exclusion(self) -> np.ndarray:
-        """Cells where no fire or spawn goes: cart loops and door swings."""
-        boxes = []
-        for k in self.carts:
-            pts = k._pts
-            reach = max(k.spec.length, k.spec.width) + 0.3
-            for (x0, y0), (x1, y1) in zip(pts[:-1], pts[1:]):
-                boxes.append(Box((x0 + x1) / 2, (y0 + y1) / 2, math.hypot(x1 - x0, y1 - y0) + reach, reach,
-                                 math.atan2(y1 - y0, x1 - x0)))  # fmt: skip
-        for d in self.doors:
-            s = 2.2 * d.spec.width
-            boxes.append(Box(d.spec.cx, d.spec.cy, s, s, d.spec.yaw))
-        return rasterize_boxes(boxes, self.spec.grid)
-
-    def _candidate_cells(self, exclusion: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        """Flat cell indices fires (per zone) and spawns draw from: the map's masks less ``exclusion``
-        (kept where that would leave nothing)."""
-
-        def pick(mask):
-            cells = np.flatnonzero(mask & ~exclusion)
-            return cells if len(cells) else np.flatnonzero(mask)
-
-        return [pick(m) for m in self.spec.fire_masks], pick(self.spec.spawn_mask)
 
     def _fire_shapes(self, radius: float) -> tuple[int, int]:
         key = int(round(radius / 0.05))
@@ -185,14 +158,9 @@ class World:
         self._rng_doors = self.rng("doors")
         self.step_count, self.time_s = 0, 0.0
         self.water_used = 0.0
-        self._place_fires(self.rng("fires"))
-        near = self.cfg.fire.spawn_near_fire
-        pose = (
-            self._near_fire_pose(self.rng("spawn_near"))
-            if near > 0 and self.rng("curriculum").random() < near
-            else None
-        )
-        self.robot.place(pose or self._spawn_pose(self.rng("spawn")))
+        self.set_fires(*self.sampler.fires(self.rng("fires")))
+        f, streams = self.fires, (self.rng("curriculum"), self.rng("spawn_near"), self.rng("spawn"))
+        self.robot.place(self.sampler.start_pose(f.position, f.radius, *streams))
         for d in self.doors:
             d.reset(self._rng_doors)
         rng = self.rng("carts")
@@ -209,32 +177,6 @@ class World:
         self._sync_fires()
         self._truth = self._snapshot(False, None, 0, False)
         return self._truth
-
-    def _place_fires(self, rng: np.random.Generator) -> None:
-        """Draw the episode's fires uniformly from the zones' cells (by area), apart from each other."""
-        spec = self.spec
-        lo, hi = spec.fire_count
-        n = int(rng.integers(lo, hi + 1))
-        weights = np.array([len(c) for c in self._fire_cells], dtype=np.float64)
-        pos, rad, inten = [], [], []
-        for _ in range(n):
-            zi = int(rng.choice(len(weights), p=weights / weights.sum()))
-            zone, cells = spec.fire_zones[zi], self._fire_cells[zi]
-            r = float(rng.uniform(*zone.radius))
-            for _ in range(MAX_DRAWS):  # rejection keeps the draw uniform over the allowed cells
-                xy = self._cell_point(cells, rng)
-                if all(np.hypot(*(xy - q)) > qr + r + FIRE_GAP for q, qr in zip(pos, rad)):
-                    break
-            pos.append(xy)
-            rad.append(r)
-            inten.append(float(rng.uniform(*zone.intensity)))
-        self.set_fires(np.array(pos).reshape(-1, 2), np.array(rad), np.array(inten))
-
-    def _cell_point(self, cells: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """A uniform point in a uniformly drawn cell of ``cells`` (flat indices)."""
-        g = self.spec.grid
-        rc = np.array(np.unravel_index(cells[int(rng.integers(len(cells)))], g.shape))
-        return g.cell_to_world(rc) + rng.uniform(-0.5, 0.5, 2) * g.resolution
 
     def set_fires(self, position: np.ndarray, radius: np.ndarray, intensity: np.ndarray) -> None:
         """Replace the episode's fires: (n, 2) [m], (n,) [m], (n,) [-]. For scenarios and tests."""
@@ -256,58 +198,6 @@ class World:
         if self._truth is not None:
             self._sync_fires()
             self._truth = self._snapshot(False, None, 0, False)
-
-    def _spawn_pose(self, rng: np.random.Generator) -> Pose2:
-        """A spawn cell at least ``min_spawn_distance`` from every fire's edge (the farthest of the
-        draws where none is), heading from the zone or uniform."""
-        f, best, best_d = self.fires, None, -np.inf
-        for _ in range(MAX_DRAWS):
-            xy = self.spec.grid.cell_to_world(
-                np.array(np.unravel_index(self._spawn_cells[int(rng.integers(len(self._spawn_cells)))],
-                                          self.spec.grid.shape)))  # fmt: skip
-            d = np.min(np.hypot(*(f.position - xy).T) - f.radius) if len(f.radius) else np.inf
-            if d > best_d:
-                best, best_d = xy, d
-            if d >= self.cfg.fire.min_spawn_distance:
-                break
-        x, y = best
-        yaw = float(rng.uniform(-math.pi, math.pi))
-        for z in self.spec.spawn_zones:
-            if z.yaw is not None and abs(x - z.cx) <= z.w / 2 and abs(y - z.cy) <= z.h / 2:
-                yaw = z.yaw
-        return Pose2(float(x), float(y), yaw)
-
-    def _near_fire_pose(self, rng: np.random.Generator) -> Pose2 | None:
-        """The curriculum's spawn (``fire.spawn_near_fire``): a cell where the robot fits, off cart loops
-        and door swings, whose path length to a random fire's edge is within [min_spawn_distance,
-        spawn_near_distance] and at least min_spawn_distance in a straight line from every fire's
-        edge; heading uniform. None when no cell qualifies (the caller uses a spawn zone)."""
-        from ..geodesic import GeodesicDistance
-
-        f, c = self.fires, self.cfg.fire
-        if not len(f.radius):
-            return None
-        if self._paths is None:  # the static building's graph and the actors' cells, once per world
-            g = GeodesicDistance(
-                self.static_occupancy(), self.spec.grid, self.cfg.robot.radius + NEAR_SPAWN_MARGIN
-            )
-            xs, ys = g.spec.cell_centers()
-            rc, _ = self.spec.grid.world_to_cell(
-                np.stack(np.broadcast_arrays(xs[None, :], ys[:, None]), -1)
-            )
-            self._paths = g, self._actor_exclusion()[rc[..., 0], rc[..., 1]], xs, ys
-        g, actors, xs, ys = self._paths
-        i = int(rng.integers(len(f.radius)))
-        path = g.field(*f.position[i]) - f.radius[i]
-        edge = np.min(np.hypot(xs[None, :, None] - f.position[:, 0], ys[:, None, None] - f.position[:, 1])
-                      - f.radius, axis=-1)  # fmt: skip
-        ok = g.free & ~actors & (path >= c.min_spawn_distance) & (path <= c.spawn_near_distance)
-        ok &= edge >= c.min_spawn_distance
-        cells = np.flatnonzero(ok)
-        if not len(cells):
-            return None
-        r, col = np.unravel_index(cells[int(rng.integers(len(cells)))], ok.shape)
-        return Pose2(float(xs[col]), float(ys[r]), float(rng.uniform(-math.pi, math.pi)))
 
     # ---------------------------------------------------------------- stepping
     def step(self, action: int) -> GroundTruth:
