@@ -103,7 +103,7 @@ def replay_costs(kind: str, capacity: int, n_envs: int, sample_calls: int, seed:
 
     rng = np.random.default_rng(seed)
     frames = rng.integers(0, 256, (512, 2, 64, 64), dtype=np.uint8)  # the stream cycles these
-    velocity = rng.normal(0.0, 0.5, (512, 2)).astype(np.float32)
+    vector = rng.normal(0.0, 0.5, (512, 2)).astype(np.float32)  # the default observation's velocity
     _reset_peak_rss()
     rss0 = _rss_bytes()["VmRSS"]
     replay = make_replay(kind, capacity, n_envs, seed=seed, beta_steps=PROTOCOL_STEPS)
@@ -113,8 +113,7 @@ def replay_costs(kind: str, capacity: int, n_envs: int, sample_calls: int, seed:
     prev_done, add_s = np.zeros(n_envs, bool), np.empty(steps)
     for k in range(steps):
         i, j = at % len(frames), (at + 1) % len(frames)
-        obs = {"occupancy": frames[i, 0], "heat": frames[i, 1], "velocity": velocity[i]}
-        nxt = {"occupancy": frames[j, 0], "heat": frames[j, 1], "velocity": velocity[j]}
+        obs, nxt = (frames[i], vector[i]), (frames[j], vector[j])  # as obs_to_arrays gives them
         truncated = (k + 1 + 250 * np.arange(n_envs)) % 500 == 0  # 500-step episodes, staggered
         terminated = np.zeros(n_envs, bool)
         t0 = time.perf_counter()
@@ -161,14 +160,15 @@ def bench_replay(capacity: int, sample_calls: int, seed: int, n_envs: int = 2) -
 
 
 def synthetic_batch(seed: int, batch: int = 32, discount: float = 0.99, grid: int = 64):
-    """A ``Batch`` of random grids, velocities, actions and rewards (discount 0: a regression)."""
+    """A ``Batch`` of random grids, vector inputs (velocities), actions and rewards (discount 0: a
+    regression)."""
     from fireugv.agent.replay import Batch
 
     rng = np.random.default_rng(seed)
     g = lambda: rng.integers(0, 256, (batch, 2, grid, grid), dtype=np.uint8)  # noqa: E731
     v = lambda: rng.normal(0.0, 0.5, (batch, 2)).astype(np.float32)  # noqa: E731
-    return Batch(grid=g(), velocity=v(), action=rng.integers(5, size=batch),
-                 reward=rng.normal(size=batch).astype(np.float32), next_grid=g(), next_velocity=v(),
+    return Batch(grid=g(), vector=v(), action=rng.integers(5, size=batch),
+                 reward=rng.normal(size=batch).astype(np.float32), next_grid=g(), next_vector=v(),
                  discount=np.full(batch, discount, np.float32), weights=np.ones(batch, np.float32),
                  indices=np.arange(batch), demo=np.zeros(batch, bool))  # fmt: skip
 

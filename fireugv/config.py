@@ -317,6 +317,10 @@ class PerceptionConfig:
     looked at once drops to ``l_min``, so the heat crop shows the floor still to be searched"""
 
 
+VECTOR_SIZES = {"velocity": 2, "prev_action": 5, "time_left": 1}
+"""the observation's vector inputs (``ObservationConfig.vector``) and their lengths"""
+
+
 @dataclass(frozen=True)
 class ObservationConfig:
     """The egocentric observation (``fireugv.observation``)."""
@@ -334,6 +338,31 @@ class ObservationConfig:
     over the grid's maximum within a pixel's half-diagonal, so a lone hot cell keeps its full heat
     in at least one pixel): "linear" 0.125 m pixels over 0.1 m cells show a fire first seen as 0-3
     pixels at A*'s threshold (results/diagnostics/policy_trace)"""
+    channels: tuple[str, ...] = ("occupancy", "heat")
+    """the grid channels, in the network's input order (``fireugv.channels``), each ``size x size``
+    uint8, heading-up, the robot at the centre: "occupancy" and "heat" (the local window of ``cell``,
+    the paper's two), "coarse_occupancy", "coarse_heat", "coarse_unsearched" (floor the camera has not
+    looked at) and "trail" (how recently the robot was in each cell) over ``coarse_cell``, and
+    "cost_to_go" (path length over the belief to the nearest floor still to search, falling toward
+    it)"""
+    vector: tuple[str, ...] = ("velocity",)
+    """the vector inputs, joined in order before the dense layers: "velocity" (v [m/s], w [rad/s]),
+    "prev_action" (the last action, one-hot over the 5), "time_left" (the fraction of the episode's
+    steps still to go)"""
+    coarse_cell: float = 0.5
+    """[m] cell of the coarse channels: 64 x 0.5 m = a 32 m window, the largest building and more"""
+    trail_steps: int = 200
+    """[steps] the trail channel's memory: a cell the robot is in reads 255, fading linearly to 0 over
+    this many steps"""
+
+    @property
+    def vector_size(self) -> int:
+        """The length of the joined vector inputs (``VECTOR_SIZES``); an unknown name is a
+        ``ConfigError``."""
+        unknown = [v for v in self.vector if v not in VECTOR_SIZES]
+        if unknown:
+            raise ConfigError(f"env.observation.vector: {unknown} not among {', '.join(VECTOR_SIZES)}")
+        return sum(VECTOR_SIZES[v] for v in self.vector)
     border_search: bool = False
     """mark on the heat crop's border the bearing at which the shortest known-free path to the
     nearest floor still to search (a frontier, or floor the camera never looked at) leaves the
@@ -426,6 +455,11 @@ def _coerce(current: Any, value: Any, where: str) -> Any:
         if math.isnan(value):
             raise ConfigError(f"{where}: expected a number, got NaN")
         return float(value)
+    if isinstance(current, tuple) and current and all(isinstance(c, str) for c in current):
+        # a list of names (observation channels): any length, strings only
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise ConfigError(f"{where}: expected a list of names, got {value!r}")
+        return tuple(value)
     if isinstance(current, tuple):
         if not isinstance(value, (list, tuple)) or len(value) != len(current):
             raise ConfigError(f"{where}: expected a list of {len(current)}, got {value!r}")

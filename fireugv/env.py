@@ -38,7 +38,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from .config import EnvConfig
+from .config import VECTOR_SIZES, EnvConfig
 from .geodesic import GeodesicDistance
 from .mapping.occupancy import OccupancyGrid
 from .mapping.odometry import make_pose_estimator
@@ -103,14 +103,15 @@ class FireUGVEnv(gym.Env):
         self.occupancy = OccupancyGrid(c.mapping)
         self.heat = HeatGrid(c.perception, self.occupancy.spec)
         self.detector = make_detector(c.perception)
-        self.builder = ObservationBuilder(c.observation, self.heat.prior_u8)
+        self.builder = ObservationBuilder(c.observation, self.heat.prior_u8, c.max_steps)
         self._registration = None
         n = c.observation.size
-        self.observation_space = spaces.Dict({
-            "occupancy": spaces.Box(0, 255, (n, n), np.uint8),
-            "heat": spaces.Box(0, 255, (n, n), np.uint8),
-            "velocity": spaces.Box(-5.0, 5.0, (2,), np.float32),
-        })  # fmt: skip
+        bounds = {"velocity": (-5.0, 5.0), "prev_action": (0.0, 1.0), "time_left": (0.0, 1.0)}
+        self.observation_space = spaces.Dict(
+            {name: spaces.Box(0, 255, (n, n), np.uint8) for name in c.observation.channels}
+            | {name: spaces.Box(*bounds[name], (VECTOR_SIZES[name],), np.float32)
+               for name in c.observation.vector}
+        )  # fmt: skip
         self.action_space = spaces.Discrete(5)
         self.world: World | None = None
 
@@ -130,16 +131,17 @@ class FireUGVEnv(gym.Env):
         self.pose_est.reset()
         self.occupancy.reset()
         self.heat.reset()
+        self.builder.reset()
         self.metrics = {"map": self.world.spec.name, "fires": len(self.truth.fires.radius), "extinguished": 0,
                         "collisions": 0, "reached_fire": False, "reached_step": -1, "water_used": 0.0,
                         "pose_source": self.pose_est.label, "fusion": self.detector.mode}  # fmt: skip
-        obs = self._sense()
+        obs = self._sense(None)
         return obs, self._info({})
 
     def step(self, action):
         before = self.truth
         self.truth = self.world.step(int(action))
-        obs = self._sense()
+        obs = self._sense(int(action))
         fresh = (
             self._searched_now
             if self.cfg.reward.explore_source == "camera"
@@ -170,8 +172,9 @@ class FireUGVEnv(gym.Env):
         self._worlds.clear()
 
     # ------------------------------------------------------------------ wiring
-    def _sense(self):
-        """Sensors -> pose and occupancy -> (every ``camera_period``) detection and heat -> obs."""
+    def _sense(self, action: int | None):
+        """Sensors -> pose and occupancy -> (every ``camera_period``) detection and heat -> obs
+        (``action``: the one just taken, None at the start)."""
         w, truth = self.world, self.truth
         scan, odom = self.lidar.read(w), self.wheel.read(w)
         self.last_scan = scan
@@ -189,9 +192,7 @@ class FireUGVEnv(gym.Env):
                 self.last_frames[2], rgb.depth_m, rgb.intrinsics, rgb.extrinsics, self.pose_estimate
             )
             self._searched_now = self.heat.new_searched
-        obs = self.builder.build(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
-                                 self.pose_estimate, (odom.v, odom.w), self.heat.searched)  # fmt: skip
-        return obs.as_dict()
+        return self.builder.observe(self.belief(), (odom.v, odom.w), truth.step, action)
 
     def _fire_distance(self, index: int):
         """The reward's distance to a fire: None (the straight line) or, for a shaping on path

@@ -15,13 +15,14 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .config import ObservationConfig
+from .channels import UNKNOWN, CoarseChannels, crop_matrix
+from .config import VECTOR_SIZES, ObservationConfig
 from .errors import ConfigError
 from .geometry import Pose2
 from .grid import GridSpec
 from .mapping.frontier import search_exit
+from .types import Belief
 
-UNKNOWN = 128  # occupancy value of never-seen cells (and of everything beyond the grid)
 HEAT_CROPS = ("linear", "max")
 
 
@@ -40,9 +41,10 @@ class Observation:
 class ObservationBuilder:
     """Builds ``Observation``s from the belief grids and the estimated pose."""
 
-    def __init__(self, cfg: ObservationConfig, unsearched_u8: int = 0):
+    def __init__(self, cfg: ObservationConfig, unsearched_u8: int = 0, max_steps: int = 500):
         """``unsearched_u8``: the heat grid's value for floor never looked at, the heat of the
-        ``border_search`` mark (which needs it above 0, i.e. a heat-grid prior above ``l_min``)."""
+        ``border_search`` mark (which needs it above 0, i.e. a heat-grid prior above ``l_min``);
+        ``max_steps``: the episode's length, for the "time_left" input."""
         if cfg.heat_crop not in HEAT_CROPS:
             raise ConfigError(
                 f"env.observation.heat_crop: {cfg.heat_crop!r} is not one of {', '.join(HEAT_CROPS)}"
@@ -53,6 +55,9 @@ class ObservationBuilder:
                 "grid's value for it, which is 0: set perception.l_prior above perception.l_min"
             )
         self.cfg, self.unsearched_u8 = cfg, int(unsearched_u8)
+        self.vector_size = cfg.vector_size  # an unknown vector input fails here
+        self.coarse = CoarseChannels(cfg)  # so does an unknown channel
+        self.max_steps = max_steps
         n = cfg.size
         # border pixels and their bearings from the centre [rad], for remembered heat
         ring = np.zeros((n, n), dtype=bool)
@@ -62,18 +67,37 @@ class ObservationBuilder:
         left = n / 2 - self._ring[:, 1] - 0.5
         self._ring_bearing = np.arctan2(left, fwd)
 
+    def reset(self) -> None:
+        """A new episode: the channels' memories (the trail) cleared."""
+        self.coarse.reset()
+
+    def observe(self, belief: Belief, velocity: tuple[float, float], step: int,
+                prev_action: int | None) -> dict[str, np.ndarray]:  # fmt: skip
+        """The observation dict the config names: each channel (size, size) uint8, each vector
+        input (k,) float32, from the belief, the odometry's (v, w), the episode's step and the last
+        action (None at the start)."""
+        cfg, out = self.cfg, {}
+        local = self.build(belief.occupancy, belief.heat, belief.spec, belief.pose, velocity,
+                           belief.searched)  # fmt: skip
+        coarse = self.coarse.draw(belief, step)
+        for name in cfg.channels:
+            out[name] = getattr(local, name) if name in ("occupancy", "heat") else coarse[name]
+        for name in cfg.vector:
+            if name == "velocity":
+                out[name] = local.velocity
+            elif name == "prev_action":
+                v = np.zeros(VECTOR_SIZES[name], np.float32)
+                if prev_action is not None:
+                    v[int(prev_action)] = 1.0
+                out[name] = v
+            else:  # time_left
+                left = max(0.0, (self.max_steps - step) / self.max_steps)
+                out[name] = np.array([left], np.float32)
+        return out
+
     def crop_matrix(self, spec: GridSpec, pose: Pose2) -> np.ndarray:
         """(2, 3) affine map from crop pixel (col, row) to grid cell (col, row) coordinates."""
-        n, c, r = self.cfg.size, self.cfg.cell, spec.resolution
-        cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
-        # crop (col j, row i) -> robot (x, y) = (n/2 - i - 0.5, n/2 - j - 0.5) * c
-        # robot -> world: X = px + cy x - sy y, Y = py + sy x + cy y; world -> cell: (X - ox)/r - 0.5
-        a = np.array([[0.0, -c], [-c, 0.0]])  # d(x, y)/d(j, i)
-        b = np.array([(n / 2 - 0.5) * c, (n / 2 - 0.5) * c])
-        rot = np.array([[cy, -sy], [sy, cy]])
-        lin = rot @ a / r
-        off = (rot @ b + (pose.x - spec.origin_x, pose.y - spec.origin_y)) / r - 0.5
-        return np.hstack([lin, off[:, None]]).astype(np.float64)
+        return crop_matrix(spec, pose, self.cfg.size, self.cfg.cell)
 
     def crop(
         self, grid: np.ndarray, spec: GridSpec, pose: Pose2, outside: int, nearest: bool = False

@@ -2,7 +2,9 @@
 
 One loop, read in one sitting (after CleanRL's ``dqn_atari.py``)::
 
-    actions = epsilon-greedy(Q(obs))                  # epsilon: 1.0 -> 0.1 exponentially
+    actions = epsilon-greedy(Q(obs))                  # epsilon: 1.0 -> 0.1 exponentially; obs: the
+                                                      # grid channels and vector inputs the run's
+                                                      # env.observation names (obs_to_arrays)
     envs.step_async(actions)                          # the env workers step ...
     learner thread: the gradient steps now due        # ... while the learner trains (or, with
                     (replay.sample, learner.update)   #     train.overlap false, the loop runs them
@@ -183,14 +185,14 @@ class Trainer:
         from .agent.replay import make_replay
         from .agent.schedules import ExponentialSchedule
 
-        c = self.cfg
+        c, o = self.cfg, self.cfg.env.observation
         torch.set_num_threads(max(1, c.learner.threads))
-        self.learner = DQNLearner(c.dqn, c.learner, 5, c.env.observation.size, seed=c.train.seed,
-                                  cell=c.env.observation.cell)  # fmt: skip
+        self.learner = DQNLearner(c.dqn, c.learner, obs_cfg=o, seed=c.train.seed)
         r = c.replay
         self.replay = make_replay(r.kind, r.capacity, n_envs=c.train.n_envs, alpha=r.alpha,
                                   beta0=r.beta0, beta1=r.beta1, beta_steps=r.beta_steps, eps=r.eps,
-                                  n_step=c.dqn.n_step, gamma=c.dqn.gamma, seed=c.train.seed + 1)  # fmt: skip
+                                  n_step=c.dqn.n_step, gamma=c.dqn.gamma, seed=c.train.seed + 1,
+                                  grid_size=o.size, channels=len(o.channels), vector=o.vector_size)  # fmt: skip
         self.epsilon = ExponentialSchedule(c.dqn.eps_start, c.dqn.eps_end, c.dqn.eps_steps)
         self.rng = np.random.default_rng(c.train.seed + 2)
         self.step, self.episodes, self.best, self.restarts = 0, 0, NO_SCORE, 0
@@ -242,12 +244,13 @@ class Trainer:
                 drop_rows_after(self.out / log, self.step)
             self.best = kept_best(self.out)
         self._write_run_files()
-        c, t = self.cfg, self.cfg.train
+        c, t, o = self.cfg, self.cfg.train, self.cfg.env.observation
         envs = make_envs(c, t.n_envs)
         # a resumed run starts fresh episodes from seeds of its own (restarts), not the first ones
         obs, infos = envs.reset(
             seed=[t.seed * 1000 + self.restarts * t.n_envs + i for i in range(t.n_envs)]
         )
+        obs = obs_to_arrays(obs, o)  # (grid [n_envs, C, S, S], vector [n_envs, V]): what is stored
         prev_done = np.zeros(t.n_envs, bool)
         ep_ret = np.zeros(t.n_envs)
         logs = CsvLog(self.out / "train.csv", resume=self.resume_from is not None)
@@ -265,12 +268,12 @@ class Trainer:
         try:
             while self.step < t.steps:
                 with clock("act"):
-                    grid, vel = obs_to_arrays(obs)
+                    grid, vec = obs
                     eps = self.epsilon(self.step)
                     if self.step < t.learning_starts:
                         actions = self.learner.random_actions(grid, self.rng)
                     else:
-                        actions = self.learner.act(grid, vel, eps, self.rng,
+                        actions = self.learner.act(grid, vec, eps, self.rng,
                                                    net=bg.actor if bg else None)  # fmt: skip
                 demo = None
                 if "expert_action" in infos:  # demonstration episodes: the A* baseline drives
@@ -295,8 +298,10 @@ class Trainer:
                         f"env returned a non-finite reward {rew} at step {self.step}"
                     )
                 valid = ~prev_done
-                with clock("add"), bg.lock if bg else contextlib.nullcontext():
-                    self.replay.add(obs, actions, rew, next_obs, term, trunc, valid, demo)
+                with clock("add"):
+                    next_obs = obs_to_arrays(next_obs, o)
+                    with bg.lock if bg else contextlib.nullcontext():
+                        self.replay.add(obs, actions, rew, next_obs, term, trunc, valid, demo)
                 n = int(valid.sum())
                 clock.steps += n
                 clock.env_s += float(np.sum(infos["env_s"][valid])) if "env_s" in infos else 0.0

@@ -64,7 +64,7 @@ def checkpoint(path, training: bool = False, net_hidden: int | None = None, **fi
 
     cfg = override(RunConfig(), fields)
     dqn = cfg.dqn if net_hidden is None else dataclasses.replace(cfg.dqn, hidden=net_hidden)
-    net = build_network(dqn, cfg.env.observation.size)
+    net = build_network(dqn, cfg.env.observation)
     ck = {"format": FORMAT, "net": net.state_dict(), "config": to_dict(cfg), "step": 0}
     if training:
         ck |= {"learner": {}, "episodes": 0, "restarts": 0, "recent": [], "rng": {},

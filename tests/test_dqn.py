@@ -12,7 +12,8 @@ from fireugv.agent.dqn import DQNLearner, obs_to_arrays
 from fireugv.agent.networks import QNetwork, conv_out
 from fireugv.agent.replay import make_replay
 from fireugv.agent.schedules import ExponentialSchedule, LinearSchedule
-from fireugv.config import DQNConfig, LearnerConfig
+from fireugv.config import DQNConfig, LearnerConfig, ObservationConfig
+from fireugv.errors import FireUGVError
 
 
 def test_network_is_the_papers():
@@ -58,11 +59,9 @@ def test_beta_anneals_linearly_and_stops_at_one():
 def _batch(n=64, seed=0, kind="uniform"):
     rng = np.random.default_rng(seed)
     replay = make_replay(kind, 256, n_envs=1, seed=seed)
-    obs = {"occupancy": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
-           "heat": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
-           "velocity": np.zeros((1, 2), np.float32)}  # fmt: skip
+    obs = (rng.integers(0, 256, (1, 2, 64, 64), dtype=np.uint8), np.zeros((1, 2), np.float32))
     for i in range(n):
-        nxt = {k: np.roll(v, 1, axis=-1) if v.dtype == np.uint8 else v for k, v in obs.items()}
+        nxt = (np.roll(obs[0], 1, axis=-1), obs[1])
         a = np.array([i % 5])
         replay.add(
             obs, a, np.array([1.0 if a[0] == 0 else 0.0]), nxt, np.array([True]), np.array([False])
@@ -78,7 +77,7 @@ def test_learner_fits_a_one_step_reward():
     losses = [learner.update(replay.sample(32))["loss"] for _ in range(300)]
     assert np.mean(losses[-20:]) < 0.1 * np.mean(losses[:20])
     b = replay.sample(32)
-    q = learner.q_values(b.grid, b.velocity)
+    q = learner.q_values(b.grid, b.vector)
     assert (q.argmax(1) == 0).mean() > 0.9
     assert np.abs(q[:, 0] - 1).mean() < 0.2
 
@@ -124,7 +123,7 @@ def test_checkpoint_round_trip_gives_identical_actions_and_losses(tmp_path):
         out = []
         for _ in range(4):
             b = buf.sample(32)
-            acts = learner.act(b.grid, b.velocity, 0.3, rng)
+            acts = learner.act(b.grid, b.vector, 0.3, rng)
             info = learner.update(b)
             buf.update_priorities(b.indices, info["td_abs"])
             out.append((acts.tolist(), info["loss"]))
@@ -150,10 +149,85 @@ def test_nan_loss_is_an_error_naming_it():
 def test_obs_to_arrays_batches_single_and_vector_observations():
     o = {"occupancy": np.zeros((64, 64), np.uint8), "heat": np.ones((64, 64), np.uint8),
          "velocity": np.array([0.1, 0.2], np.float32)}  # fmt: skip
-    g, v = obs_to_arrays(o)
+    g, v = obs_to_arrays(o, ObservationConfig())
     assert g.shape == (1, 2, 64, 64) and g[0, 1].max() == 1 and v.shape == (1, 2)
+    assert g.dtype == np.uint8 and v.dtype == np.float32
     ob = {k: np.stack([x, x]) for k, x in o.items()}
-    assert obs_to_arrays(ob)[0].shape == (2, 2, 64, 64)
+    assert obs_to_arrays(ob, ObservationConfig())[0].shape == (2, 2, 64, 64)
+
+
+def test_obs_to_arrays_follows_the_configs_order_and_names_a_missing_key():
+    S = 8
+    cfg = ObservationConfig(size=S, channels=("trail", "heat", "occupancy"),
+                            vector=("time_left", "velocity", "prev_action"))  # fmt: skip
+    layer = {
+        k: np.full((3, S, S), i, np.uint8) for i, k in enumerate(["occupancy", "heat", "trail"])
+    }
+    obs = {**layer, "velocity": np.full((3, 2), 0.5, np.float32), "time_left": np.ones((3, 1), np.float32),
+           "prev_action": np.eye(5, dtype=np.float32)[[0, 3, 4]], "unused": np.zeros(3)}  # fmt: skip
+    g, v = obs_to_arrays(obs, cfg)
+    assert g.shape == (3, 3, S, S) and v.shape == (3, cfg.vector_size) == (3, 8)
+    assert [int(g[0, c, 0, 0]) for c in range(3)] == [2, 1, 0]  # trail, heat, occupancy
+    np.testing.assert_array_equal(v[1], [1.0, 0.5, 0.5, 0, 0, 0, 1, 0])
+    with pytest.raises(FireUGVError, match=r"\['trail'\] missing"):
+        obs_to_arrays({k: x for k, x in obs.items() if k != "trail"}, cfg)
+    with pytest.raises(FireUGVError, match=r"\['prev_action'\] missing"):
+        obs_to_arrays({k: x for k, x in obs.items() if k != "prev_action"}, cfg)
+    with pytest.raises(FireUGVError, match=r"observation\['heat'\]: expected \(B, 8, 8\) uint8"):
+        obs_to_arrays({**obs, "heat": np.zeros((3, 4, 4), np.uint8)}, cfg)
+    with pytest.raises(FireUGVError, match=r"observation\['velocity'\]: expected 3 x 2"):
+        obs_to_arrays({**obs, "velocity": np.zeros((3, 3), np.float32)}, cfg)
+
+
+@pytest.mark.parametrize("channels, vector", [(1, 0), (5, 8), (7, 3)])
+def test_the_network_takes_any_channel_count_and_vector_size(channels, vector):
+    net = QNetwork(5, 32, 32, channels=channels, vector=vector)  # 32 cells: 2 x 2 conv features
+    assert net.conv[0].in_channels == channels
+    assert net.fc[0].in_features == 64 * conv_out(32) ** 2 + vector
+    g = torch.randint(0, 255, (4, channels, 32, 32), dtype=torch.uint8)
+    v = torch.randn(4, vector)
+    assert net(g, v).shape == (4, 5)
+    if vector:
+        assert not torch.allclose(net(g, v), net(g, v + 1.0)), "the vector reaches the Q-values"
+
+
+def test_the_learner_trains_on_the_configured_observation():
+    """Five channels and the velocity, previous action and time left (V = 8) from the replay to
+    an update; the policy's network is built from the same two configs."""
+    from fireugv.agent.policy import build_network
+
+    S = 32  # the smallest grids the convolutions take are 20 cells
+    obs_cfg = ObservationConfig(size=S, channels=("occupancy", "heat", "trail", "coarse_heat", "cost_to_go"),
+                                vector=("velocity", "prev_action", "time_left"))  # fmt: skip
+    C, V = len(obs_cfg.channels), obs_cfg.vector_size
+    cfg = dataclasses.replace(DQNConfig(), hidden=32, shield=True)
+    learner = DQNLearner(cfg, obs_cfg=obs_cfg, seed=0)
+    assert learner.net.conv[0].in_channels == C and learner.shield.channel == 0
+    rng = np.random.default_rng(0)
+    replay = make_replay("per", 64, 1, grid_size=S, channels=C, vector=V, seed=0)
+    obs = (
+        rng.integers(0, 256, (1, C, S, S), dtype=np.uint8),
+        rng.normal(size=(1, V)).astype(np.float32),
+    )
+    for i in range(20):
+        nxt = (np.roll(obs[0], 1, axis=-1), obs[1] + 1)
+        replay.add(
+            obs, np.array([i % 5]), np.ones(1), nxt, np.array([i % 7 == 6]), np.zeros(1, bool)
+        )
+        obs = nxt
+    b = replay.sample(8)
+    assert b.grid.shape == (8, C, S, S) and b.vector.shape == (8, V)
+    out = learner.update(b)
+    assert np.isfinite(out["loss"]) and out["td_abs"].shape == (8,)
+    assert learner.act(b.grid, b.vector, 0.0, rng).shape == (8,)
+    net = build_network(cfg, obs_cfg, learner.net.state_dict(), "here")
+    assert torch.equal(net(torch.from_numpy(b.grid), torch.from_numpy(b.vector)),
+                       learner.net(torch.from_numpy(b.grid), torch.from_numpy(b.vector)))  # fmt: skip
+    with pytest.raises(
+        FireUGVError, match=r"here: the weights do not fit .*channels=\['occupancy', 'heat'\]"
+    ):
+        build_network(cfg, dataclasses.replace(obs_cfg, channels=("occupancy", "heat")),
+                      learner.net.state_dict(), "here")  # fmt: skip
 
 
 def test_demo_margin_loss_makes_the_demonstrators_action_the_greedy_one():
@@ -161,10 +235,12 @@ def test_demo_margin_loss_makes_the_demonstrators_action_the_greedy_one():
     action (always 2 here) must win by the margin on its transitions; the margin term is then ~0."""
     rng = np.random.default_rng(0)
     replay = make_replay("uniform", 256, n_envs=1, seed=0)
-    obs = {"occupancy": rng.integers(0, 256, (1, 64, 64), dtype=np.uint8),
-           "heat": np.zeros((1, 64, 64), np.uint8), "velocity": np.zeros((1, 2), np.float32)}  # fmt: skip
+    grid = np.stack(
+        [rng.integers(0, 256, (1, 64, 64), dtype=np.uint8), np.zeros((1, 64, 64), np.uint8)], 1
+    )
+    obs = (grid, np.zeros((1, 2), np.float32))
     for i in range(64):
-        nxt = {k: np.roll(v, 1, axis=-1) if v.dtype == np.uint8 else v for k, v in obs.items()}
+        nxt = (np.roll(obs[0], 1, axis=-1), obs[1])
         replay.add(obs, np.array([2]), np.zeros(1), nxt, np.array([True]), np.array([False]),
                    demo=np.array([i % 2 == 0]))  # fmt: skip
         obs = nxt
@@ -173,7 +249,7 @@ def test_demo_margin_loss_makes_the_demonstrators_action_the_greedy_one():
     margins = [learner.update(replay.sample(32))["margin"] for _ in range(200)]
     assert margins[0] > 0.3 and np.mean(margins[-10:]) < 0.1 * margins[0]
     b = replay.sample(64)
-    q = learner.q_values(b.grid[b.demo], b.velocity[b.demo])
+    q = learner.q_values(b.grid[b.demo], b.vector[b.demo])
     assert (q.argmax(1) == 2).all()
     assert (q[:, 2] - np.delete(q, 2, axis=1).max(1) > 0.5).all(), "wins by about the margin"
     plain = DQNLearner(DQNConfig(), seed=0)

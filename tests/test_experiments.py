@@ -270,7 +270,7 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
     assert 30 < m <= 60  # two episodes of at most 30 steps (one may end with the fire out)
     d = np.load(states)
     assert d["local"].shape == (m, 2, 64, 64) and d["wide"].shape == (m, 2, 64, 64)
-    assert len(d["action"]) == len(d["velocity"]) == m
+    assert len(d["action"]) == len(d["vector"]) == m
     assert d["wide"][0, 0].mean() > d["local"][0, 0].mean(), "the wide view holds more unknown"
     res = bc(["fit", str(states), "--test", str(states), "--steps", "5", "--inputs", "local", "local+wide",
               "--shift", "0", "2"])  # fmt: skip
@@ -410,11 +410,9 @@ def test_saved_demonstrations_are_each_streams_demo_rows_oldest_first_after_the_
     from fireugv.agent.replay import make_replay
 
     buf = make_replay("uniform", 16, 2, grid_size=S, seed=1)  # 8 rows per sub-env: wraps at 8
-    obs = {"occupancy": np.zeros((2, S, S), np.uint8), "heat": np.zeros((2, S, S), np.uint8),
-           "velocity": np.zeros((2, 2), np.float32)}  # fmt: skip
+    obs = (np.zeros((2, 2, S, S), np.uint8), np.zeros((2, 2), np.float32))
     for i in range(13):
-        nxt = {k: v.copy() for k, v in obs.items()}
-        nxt["velocity"] = np.full((2, 2), float(i + 1), np.float32)
+        nxt = (obs[0].copy(), np.full((2, 2), float(i + 1), np.float32))
         buf.add(obs, np.array([i % 5, 4 - i % 5]), np.zeros(2), nxt, np.zeros(2, bool),
                 np.zeros(2, bool), demo=np.array([True, i % 2 == 0]))  # fmt: skip
         obs = nxt
@@ -422,11 +420,11 @@ def test_saved_demonstrations_are_each_streams_demo_rows_oldest_first_after_the_
     s0, s1 = saved_demonstrations(tmp_path / "r.npz")
     # sub-env 0: every step a demonstration; the ring holds steps 5..12, of which the newest is
     # not sampleable yet (ready once the stream goes on)
-    assert s0["velocity"][:, 0].tolist() == [float(i) for i in range(5, 12)]
+    assert s0["vector"][:, 0].tolist() == [float(i) for i in range(5, 12)]
     assert s0["action"].tolist() == [i % 5 for i in range(5, 12)]
     assert s0["grid"].shape == (7, 2, S, S)
     # sub-env 1: only its even steps
-    assert s1["velocity"][:, 0].tolist() == [6.0, 8.0, 10.0]
+    assert s1["vector"][:, 0].tolist() == [6.0, 8.0, 10.0]
     assert s1["action"].tolist() == [4 - i % 5 for i in (6, 8, 10)]
 
 
@@ -444,3 +442,20 @@ def test_held_out_names_the_test_and_holdout_sets_only():
         assert held_out(p), p
     for p in ("maps/val", "maps/train", "/tmp/pytest-of-root/test_x0/maps", "maps/tests_of_mine"):
         assert not held_out(p), p
+
+
+def test_the_bc_gate_runs_end_to_end_on_a_tiny_budget(tmp_path):
+    """Teacher episodes on maps/train and maps/val, one cloned network per channel set, its
+    agreement and closed-loop success in the table."""
+    gate = runpy.run_path(str(ROOT / "experiments" / "bc_gate.py"))
+    rc = gate["main"](["--sets", "paper", "coarse+search", "--train-episodes", "1", "--val-episodes", "1",
+                       "--steps", "3", "--max-steps", "25", "--workers", "1", "--out", str(tmp_path)])  # fmt: skip
+    assert rc == 0
+    res = json.loads((tmp_path / "gate.json").read_text())
+    assert [r["set"] for r in res["rows"]] == ["paper", "coarse+search"]
+    assert res["settings"]["train_states"] == 25 and res["settings"]["val_states"] == 25
+    for r in res["rows"]:
+        assert 0.0 <= r["agreement"] <= 1.0 and r["nav"] in (0.0, 1.0) and isinstance(r["passed"], bool)
+    assert res["rows"][1]["channels"][-1] == "trail" and "prev_action" in res["rows"][1]["vector"]
+    text = (tmp_path / "README.md").read_text()
+    assert "| coarse+search |" in text and "--sets paper coarse+search" in text

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,22 +17,21 @@ from fireugv.agent.segment_tree import MinTree, SumTree
 
 S = 4  # grid side in most tests: the storage does not care
 EPS = 1e-6
+DATA = Path(__file__).resolve().parent / "data"
 
 
-def frames(ids, size: int = S) -> dict[str, np.ndarray]:
-    """Observations that spell their id: occupancy id % 256, heat id // 256, velocity (id, 0.5)."""
+def frames(ids, size: int = S) -> tuple[np.ndarray, np.ndarray]:
+    """Observations (grid, vector) that spell their id: channel 0 id % 256, channel 1 id // 256,
+    vector (id, 0.5)."""
     ids = np.asarray(ids)
     fill = np.ones((len(ids), size, size), np.uint8)
-    return {
-        "occupancy": fill * (ids % 256).astype(np.uint8)[:, None, None],
-        "heat": fill * (ids // 256 % 256).astype(np.uint8)[:, None, None],
-        "velocity": np.stack([ids, np.full(len(ids), 0.5)], axis=1).astype(np.float32),
-    }
+    grid = np.stack([fill * (ids % 256).astype(np.uint8)[:, None, None],
+                     fill * (ids // 256 % 256).astype(np.uint8)[:, None, None]], axis=1)  # fmt: skip
+    return grid, np.stack([ids, np.full(len(ids), 0.5)], axis=1).astype(np.float32)
 
 
 def frame_grid(i: int, size: int = S) -> np.ndarray:
-    f = frames([i], size)
-    return np.stack([f["occupancy"][0], f["heat"][0]])
+    return frames([i], size)[0][0]
 
 
 class Streams:
@@ -92,7 +92,7 @@ class Streams:
 
 def check_batch(batch, streams: Streams, n: int, gamma: float, size: int = S) -> list[int]:
     """Every sampled row agrees with the ground truth; returns the sampled obs ids."""
-    ids = [int(v) for v in batch.velocity[:, 0]]
+    ids = [int(v) for v in batch.vector[:, 0]]
     for i, s in enumerate(ids):
         ret, discount, nxt = streams.expected(s, n, gamma)
         np.testing.assert_array_equal(batch.grid[i], frame_grid(s, size))
@@ -100,7 +100,7 @@ def check_batch(batch, streams: Streams, n: int, gamma: float, size: int = S) ->
         assert batch.reward[i] == pytest.approx(ret, rel=1e-5, abs=1e-6)
         assert batch.discount[i] == pytest.approx(discount, rel=1e-6)
         if nxt is not None:
-            assert batch.next_velocity[i, 0] == nxt
+            assert batch.next_vector[i, 0] == nxt
             np.testing.assert_array_equal(batch.next_grid[i], frame_grid(nxt, size))
     return ids
 
@@ -261,7 +261,7 @@ def test_non_power_of_two_capacity_wraps_and_samples_only_held_slots():
     assert buf.capacity == 7 and len(buf) == 7
     batch = buf.sample(7)
     assert sorted(batch.indices) == list(range(7))
-    assert sorted(batch.velocity[:, 0]) == list(range(13, 20))
+    assert sorted(batch.vector[:, 0]) == list(range(13, 20))
     assert PrioritizedReplay(10, 3, grid_size=S).capacity == 12  # a multiple of n_envs
 
 
@@ -312,13 +312,13 @@ def test_episode_ends_terminated_zero_discount_truncated_bootstraps_from_the_fin
         streams.step([end & 1 == 1], [end & 2 == 2])
         check_all(buf, streams)
     batch = buf.sample(len(buf))
-    for i, s in enumerate(batch.velocity[:, 0].astype(int)):
+    for i, s in enumerate(batch.vector[:, 0].astype(int)):
         _, _, nxt, term, trunc = streams.truth[s]
         if term:
             assert batch.discount[i] == 0.0
         elif trunc:
             assert batch.discount[i] == pytest.approx(0.9)
-            assert batch.next_velocity[i, 0] == nxt  # the final obs, not the reset obs after it
+            assert batch.next_vector[i, 0] == nxt  # the final obs, not the reset obs after it
     assert len(buf) == len(ends) - 3 - 1  # 3 autoreset steps, and the newest row waits
 
 
@@ -330,7 +330,7 @@ def test_newest_row_waits_for_its_next_observation():
     with pytest.raises(ValueError, match="no sampleable transition"):
         buf.sample(4)
     streams.step([False], [False])
-    assert len(buf) == 1 and (buf.sample(4).velocity[:, 0] == 0).all()
+    assert len(buf) == 1 and (buf.sample(4).vector[:, 0] == 0).all()
 
 
 def test_ring_wraparound_never_reads_an_overwritten_row():
@@ -394,12 +394,12 @@ def test_n_step_returns():
     assert len(buf) == 1  # rows 1 and 2 still wait for three rewards
     batch = buf.sample(1)
     assert batch.reward[0] == 1 + 0.5 * 2 + 0.25 * 4 and batch.discount[0] == 0.125
-    assert batch.next_velocity[0, 0] == 3
+    assert batch.next_vector[0, 0] == 3
     # an episode end completes the waiting rows with shorter windows
     buf.add(frames([4]), [0], [16.0], frames([5]), [True], [False])
     batch = buf.sample(len(buf))
-    assert sorted(batch.velocity[:, 0]) == [0, 1, 2, 3, 4]
-    by_id = dict(zip(batch.velocity[:, 0].astype(int), zip(batch.reward, batch.discount)))
+    assert sorted(batch.vector[:, 0]) == [0, 1, 2, 3, 4]
+    by_id = dict(zip(batch.vector[:, 0].astype(int), zip(batch.reward, batch.discount)))
     assert by_id[3] == (8 + 0.5 * 16, 0.0) and by_id[4] == (16.0, 0.0)
     assert by_id[2] == (4 + 0.5 * 8 + 0.25 * 16, 0.0)
 
@@ -440,17 +440,107 @@ def test_cut_ends_the_streams_as_truncations_so_new_episodes_can_start(n_step):
     buf.cut()
     assert len(buf) == 4 and len(buf) > before  # the waiting rows are sampleable now
     batch = buf.sample(len(buf))
-    newest = batch.velocity[:, 0] >= 2
-    assert np.all(batch.next_velocity[newest, 0] == batch.velocity[newest, 0] + 2)
+    newest = batch.vector[:, 0] >= 2
+    assert np.all(batch.next_vector[newest, 0] == batch.vector[newest, 0] + 2)
     assert np.allclose(batch.discount[newest], 0.5)  # truncated: bootstrapped
     # a different observation may follow now: no gap error
     buf.add(frames([8, 9]), [0, 0], [0.0, 0.0], frames([10, 11]), [False, False], [False, False])
 
 
-def test_a_50k_buffer_stores_one_frame_per_transition():
-    buf = make_replay("per", 50_000, 8)
-    frame = 2 * 64 * 64
-    assert 50_000 * frame < buf.nbytes() < 1.05 * 50_000 * frame < 1e9
+@pytest.mark.parametrize("channels, vector", [(2, 2), (6, 8), (7, 8)])
+def test_a_50k_buffer_stores_one_frame_per_transition(channels, vector):
+    """The paper's two channels, and the larger observations with coarse channels, fit in under 1.5 GB
+    (``np.zeros``: pages are touched only as the buffer fills)."""
+    buf = make_replay("per", 50_000, 8, channels=channels, vector=vector)
+    frame = channels * 64 * 64 + 4 * vector
+    assert 50_000 * frame < buf.nbytes() < 1.02 * 50_000 * frame and buf.nbytes() < 1.5e9
+
+
+# -- observations of any size ----------------------------------------------------------------
+
+
+def test_any_channel_count_and_vector_size_round_trip_through_add_sample_save_load(tmp_path):
+    C, V = 5, 8
+
+    def obs(ids) -> tuple[np.ndarray, np.ndarray]:
+        """Channel c of observation i reads 10 i + c; its vector (i, i + 1/8, ..., i + 7/8)."""
+        ids = np.asarray(ids)
+        grid = (10 * ids[:, None] + np.arange(C))[..., None, None] * np.ones((S, S))
+        return grid.astype(np.uint8), (ids[:, None] + np.arange(V) / 8).astype(np.float32)
+
+    def build():
+        return make_replay("per", 32, 2, grid_size=S, channels=C, vector=V, seed=3)
+
+    buf = build()
+    for k in range(10):  # the last step truncates both: bootstrapped from the side table
+        end = np.full(2, k == 9)
+        buf.add(obs([2 * k, 2 * k + 1]), np.array([k % 5, 4]), np.zeros(2), obs([2 * k + 2, 2 * k + 3]),
+                np.zeros(2, bool), end)  # fmt: skip
+    assert len(buf) == 20
+    b = buf.sample(len(buf))
+    ids = b.vector[:, 0].astype(int)
+    assert sorted(ids) == list(range(20))
+    assert b.grid.shape == b.next_grid.shape == (20, C, S, S) and b.grid.dtype == np.uint8
+    assert b.vector.shape == b.next_vector.shape == (20, V) and b.vector.dtype == np.float32
+    for got, want in ((b.grid, obs(ids)[0]), (b.vector, obs(ids)[1]),
+                      (b.next_grid, obs(ids + 2)[0]), (b.next_vector, obs(ids + 2)[1])):  # fmt: skip
+        np.testing.assert_array_equal(got, want)
+    assert 20 * C * S * S < buf.nbytes()
+    buf.save(tmp_path / "r.npz")
+    again = build()
+    again.load(tmp_path / "r.npz")
+    a, b = buf.sample(8, step=5), again.sample(8, step=5)
+    for name in vars(a):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    with pytest.raises(ValueError, match=r"channels: expected 2 grid channels .* got 5"):
+        make_replay("per", 32, 2, grid_size=S, vector=V, seed=3).load(tmp_path / "r.npz")
+    with pytest.raises(ValueError, match=r"vector: expected 2 vector inputs .* got 8"):
+        make_replay("per", 32, 2, grid_size=S, channels=C, seed=3).load(tmp_path / "r.npz")
+    with pytest.raises(ValueError, match=r"obs grid: expected shape \(2, 5, 4, 4\)"):
+        build().add(frames([0, 1]), np.zeros(2, int), np.zeros(2), frames([2, 3]),
+                    np.zeros(2, bool), np.zeros(2, bool))  # fmt: skip
+
+
+OLD_ENDS = [(0, 0), (0, 0), (2, 0), (0, 1), (0, 0), (0, 0), (0, 2), (0, 0), (1, 0), (0, 0),
+            (0, 0), (2, 2), (0, 0), (0, 0)]  # fmt: skip
+"""per step and sub-env: 1 terminated, 2 truncated (the stream of ``replay_velocity_key.npz``)"""
+
+
+def old_stream(buf) -> None:
+    """The transitions ``tests/data/replay_velocity_key.npz`` holds, added to ``buf``."""
+    ids, nxt_id, autoreset = np.arange(2), 2, np.zeros(2, bool)
+    for k, codes in enumerate(OLD_ENDS):
+        codes, valid = np.array(codes), ~autoreset
+        term, trunc = (codes == 1) & valid, (codes == 2) & valid
+        nxt = nxt_id + np.arange(2)
+        nxt_id += 2
+        buf.add(frames(ids), np.array([k % 5, (k + 2) % 5]), np.array([k, -k], float), frames(nxt),
+                term, trunc, valid)  # fmt: skip
+        autoreset, ids = term | trunc, nxt
+    buf.update_priorities(np.arange(8), np.arange(8) * 0.5 + 0.1)
+
+
+def test_a_replay_saved_before_the_observation_was_configurable_loads_into_the_default_one():
+    """``replay_velocity_key.npz`` was written by ``replay.py`` of commit 836da76 (``old_stream``
+    through its dict ``add``: ``velocity``, ``finals_velocity`` and ``last_velocity`` arrays, no
+    ``channels`` or ``vector`` in its config). It loads into a buffer of the default observation
+    as the same stream added now, and samples what the old buffer sampled."""
+    old = make_replay("per", 20, 2, grid_size=S, n_step=2, gamma=0.9, seed=7)
+    old.load(DATA / "replay_velocity_key.npz")
+    now = make_replay("per", 20, 2, grid_size=S, n_step=2, gamma=0.9, seed=7)
+    old_stream(now)
+    theirs, ours = old.state_dict(), now.state_dict()
+    assert sorted(theirs) == sorted(ours) and "vector" in ours and "velocity" not in ours
+    for k in ours:
+        np.testing.assert_array_equal(theirs[k], ours[k], err_msg=k)
+    b = old.sample(6, step=3)  # what the old buffer sampled after saving
+    assert b.vector[:, 0].tolist() == [3, 8, 10, 11, 17, 23]
+    assert b.next_vector[:, 0].tolist() == [7, 12, 14, 15, 21, 25]
+    np.testing.assert_array_equal(b.grid, frames(b.vector[:, 0].astype(int))[0])
+    with pytest.raises(ValueError, match=r"channels: expected 6 grid channels .* got 2"):
+        make_replay("per", 20, 2, grid_size=S, n_step=2, gamma=0.9, seed=7, channels=6).load(
+            DATA / "replay_velocity_key.npz"
+        )
 
 
 # -- interface -------------------------------------------------------------------------------
@@ -463,7 +553,7 @@ def test_batch_shapes_and_dtypes():
         streams.step([False, False], [False, False])
     b = buf.sample(5)
     assert b.grid.shape == b.next_grid.shape == (5, 2, 64, 64) and b.grid.dtype == np.uint8
-    assert b.velocity.shape == b.next_velocity.shape == (5, 2) and b.velocity.dtype == np.float32
+    assert b.vector.shape == b.next_vector.shape == (5, 2) and b.vector.dtype == np.float32
     vectors = {"action": np.int64, "reward": np.float32, "discount": np.float32}
     for name, dtype in {**vectors, "weights": np.float32, "indices": np.int64}.items():
         assert getattr(b, name).shape == (5,) and getattr(b, name).dtype == dtype
@@ -486,14 +576,23 @@ def bad(**change):
     "args, match",
     [
         (
-            bad(obs={**frames([0, 1]), "heat": np.zeros((2, 5, 5), np.uint8)}),
-            r"obs\['heat'\].*\(2, 4, 4\)",
+            bad(obs=(np.zeros((2, 2, 5, 5), np.uint8), frames([0, 1])[1])),
+            r"obs grid: expected shape \(2, 2, 4, 4\) uint8, got \(2, 2, 5, 5\)",
+        ),
+        (bad(obs=(np.zeros((2, 2, S, S)), frames([0, 1])[1])), r"obs grid.*uint8.*float64"),
+        (
+            bad(obs=(np.zeros((2, 3, S, S), np.uint8), frames([0, 1])[1])),
+            r"obs grid.*\(2, 3, 4, 4\)",
         ),
         (
-            bad(obs={**frames([0, 1]), "occupancy": np.zeros((2, S, S))}),
-            r"occupancy.*uint8.*float64",
+            bad(next_obs=(frames([2, 3])[0], np.zeros((2, 3), np.float32))),
+            r"next_obs vector.*\(2, 2\)",
         ),
-        (bad(next_obs={"occupancy": frames([0, 1])["occupancy"]}), "expected key 'heat'"),
+        (bad(next_obs={"grid": frames([2, 3])[0]}), r"next_obs: expected a \(grid, vector\) pair"),
+        (
+            bad(obs=(frames([0, 1])[0], np.full((2, 2), np.nan, np.float32))),
+            "obs vector: expected finite",
+        ),
         (bad(reward=np.array([0.0, np.nan])), "reward: expected finite"),
         (bad(action=np.array([0.0, 1.0])), "action: expected shape"),
         (bad(terminated=np.array([0, 1])), "terminated: expected shape .* bool"),
@@ -554,11 +653,9 @@ def test_demo_flags_are_stored_sampled_checkpointed_and_optional_in_old_states(t
     saved buffer keeps it, and a state saved before the flag existed loads as all False."""
     buf = make_replay("uniform", 64, 2, grid_size=S, seed=1)
     rng = np.random.default_rng(0)
-    obs = {"occupancy": rng.integers(0, 256, (2, S, S), dtype=np.uint8),
-           "heat": np.zeros((2, S, S), np.uint8), "velocity": np.zeros((2, 2), np.float32)}  # fmt: skip
+    obs = (rng.integers(0, 256, (2, 2, S, S), dtype=np.uint8), np.zeros((2, 2), np.float32))
     for i in range(20):
-        nxt = {k: v.copy() for k, v in obs.items()}
-        nxt["velocity"] = np.full((2, 2), float(i + 1), np.float32)
+        nxt = (obs[0].copy(), np.full((2, 2), float(i + 1), np.float32))
         act = np.array([i % 5, (i + 1) % 5])
         buf.add(obs, act, np.zeros(2), nxt, np.zeros(2, bool), np.zeros(2, bool),
                 demo=np.array([True, False]))  # fmt: skip

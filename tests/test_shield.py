@@ -6,12 +6,14 @@ import dataclasses
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 import torch
 
 from fireugv.agent.dqn import DQNLearner
 from fireugv.agent.policy import FORMAT, DQNPolicy
 from fireugv.agent.shield import ForwardShield, NoShield, shield_for
-from fireugv.config import DQNConfig, RunConfig, override, to_dict
+from fireugv.config import DQNConfig, ObservationConfig, RunConfig, override, to_dict
+from fireugv.errors import ConfigError
 from fireugv.types import Action
 
 SHIELDED = dataclasses.replace(DQNConfig(), shield=True)
@@ -50,8 +52,10 @@ def test_random_actions_are_uniform_over_the_allowed_ones():
 
 
 def test_no_shield_allows_every_action_and_masks_nothing():
-    s = shield_for(DQNConfig(), 64, 0.125)
-    assert isinstance(s, NoShield) and isinstance(shield_for(SHIELDED, 64, 0.125), ForwardShield)
+    s = shield_for(DQNConfig(), ObservationConfig())
+    assert isinstance(s, NoShield) and isinstance(
+        shield_for(SHIELDED, ObservationConfig()), ForwardShield
+    )
     wall = grids(crop(0.4), crop(), crop(0.1, value=255))  # an obstacle right ahead blocks nothing
     assert not s.forward_blocked(wall[:, 0]).any()
     assert s.allowed(wall).tolist() == [[True] * 5] * 3
@@ -59,7 +63,7 @@ def test_no_shield_allows_every_action_and_masks_nothing():
     counts = np.bincount(a, minlength=5)
     assert np.all(np.abs(counts / 20000 - 0.2) < 0.02)  # uniform over all five
     # the unshielded learner acts as it would without any mask: greedy FORWARD into the wall
-    learner = DQNLearner(DQNConfig(), grid=64)
+    learner = DQNLearner(DQNConfig())
     _forward_loving(learner)
     vel = np.zeros((3, 2), np.float32)
     assert learner.act(wall, vel, 0.0, np.random.default_rng(0)).tolist() == [Action.FORWARD] * 3
@@ -90,9 +94,9 @@ def test_shielded_acting_never_drives_into_a_mapped_obstacle():
 def test_the_target_maxes_over_the_actions_allowed_in_the_next_state():
     n = 8
     batch = SimpleNamespace(
-        grid=grids(*[crop()] * n), velocity=np.zeros((n, 2), np.float32),
+        grid=grids(*[crop()] * n), vector=np.zeros((n, 2), np.float32),
         next_grid=grids(*[crop(0.4)] * (n // 2), *[crop()] * (n // 2)),
-        next_velocity=np.zeros((n, 2), np.float32), action=np.full(n, int(Action.IDLE)),
+        next_vector=np.zeros((n, 2), np.float32), action=np.full(n, int(Action.IDLE)),
         reward=np.zeros(n, np.float32), discount=np.ones(n, np.float32),
         weights=np.ones(n, np.float32), demo=np.zeros(n, bool),
     )  # fmt: skip
@@ -124,15 +128,15 @@ def test_the_margin_loss_stays_non_negative_where_the_demonstrator_drove_into_a_
     Q(s, FORWARD) up without bound)."""
     n = 16
     batch = SimpleNamespace(
-        grid=grids(*[crop(0.4)] * n), velocity=np.zeros((n, 2), np.float32),
-        next_grid=grids(*[crop()] * n), next_velocity=np.zeros((n, 2), np.float32),
+        grid=grids(*[crop(0.4)] * n), vector=np.zeros((n, 2), np.float32),
+        next_grid=grids(*[crop()] * n), next_vector=np.zeros((n, 2), np.float32),
         action=np.full(n, int(Action.FORWARD)), reward=np.zeros(n, np.float32),
         discount=np.zeros(n, np.float32), weights=np.ones(n, np.float32), demo=np.ones(n, bool),
     )  # fmt: skip
     learner = DQNLearner(dataclasses.replace(SHIELDED, demo_weight=1.0, lr=1e-3), seed=0)
     margins = [learner.update(batch)["margin"] for _ in range(30)]
     assert min(margins) >= 0.0
-    q = learner.q_values(batch.grid, batch.velocity)
+    q = learner.q_values(batch.grid, batch.vector)
     assert np.abs(q).max() < 5.0
 
 
@@ -147,3 +151,42 @@ def test_a_path_from_the_centre_catches_a_gap_narrower_than_the_robot():
     learner = DQNLearner(cfg, seed=0)
     assert learner.shield.rows == slice(26, 33)  # from the centre row, as far ahead as before
     assert ForwardShield(64, 0.125).rows == slice(26, 30)
+
+
+def test_the_shield_reads_the_occupancy_channel_wherever_the_config_puts_it(tmp_path):
+    """Occupancy third of four channels: a wall there blocks FORWARD, one in any other channel
+    does not; acting, the learner's targets and a policy read it there. No occupancy channel
+    with the shield on is a ConfigError naming both fields."""
+    obs_cfg = ObservationConfig(channels=("heat", "trail", "occupancy", "coarse_heat"))
+    shield = shield_for(SHIELDED, obs_cfg)
+    assert shield.channel == 2
+
+    def four(at: int, occ: np.ndarray) -> np.ndarray:
+        g = np.zeros((4, 64, 64), np.uint8)
+        g[at] = occ
+        return g
+
+    wall = np.stack([four(c, crop(0.4)) for c in range(4)])
+    assert shield.allowed(wall)[:, Action.FORWARD].tolist() == [True, True, False, True]
+    learner = DQNLearner(SHIELDED, obs_cfg=obs_cfg, seed=0)
+    _forward_loving(learner)
+    acts = learner.act(wall, np.zeros((4, 2), np.float32), 0.0, np.random.default_rng(0))
+    assert (acts == Action.FORWARD).tolist() == [True, True, False, True]
+    cfg = override(RunConfig(), {"dqn": {"shield": True, "eval_epsilon": 0.0},
+                                 "env": {"observation": {"channels": list(obs_cfg.channels)}}})  # fmt: skip
+    learner = DQNLearner(cfg.dqn, obs_cfg=cfg.env.observation, seed=0)
+    _forward_loving(learner)
+    torch.save({"format": FORMAT, "net": learner.net.state_dict(), "config": to_dict(cfg),
+                "step": 0, "version": "test", "commit": "test"}, tmp_path / "p.pt")  # fmt: skip
+    policy = DQNPolicy(tmp_path / "p.pt")
+    obs = {k: np.zeros((64, 64), np.uint8) for k in obs_cfg.channels} | {
+        "velocity": np.zeros(2, np.float32)
+    }
+    assert policy.act(obs) == Action.FORWARD
+    assert policy.act({**obs, "heat": crop(0.4)}) == Action.FORWARD
+    assert policy.act({**obs, "occupancy": crop(0.4)}) != Action.FORWARD
+    with pytest.raises(
+        ConfigError, match=r"dqn.shield.*env.observation.channels \['heat', 'trail'\]"
+    ):
+        shield_for(SHIELDED, ObservationConfig(channels=("heat", "trail")))
+    assert isinstance(shield_for(DQNConfig(), ObservationConfig(channels=("heat",))), NoShield)

@@ -7,8 +7,9 @@
 
 ``collect`` drives A* episodes (maps/train or maps/val) in the env of ``configs/main.yaml`` and
 saves, at every state, the DQN's observation (``local``: the 8 m heading-up crops of occupancy and
-heat), a ``wide`` view of the same belief grids (32 m heading-up, 0.5 m cells: the whole building),
-the velocity and A*'s action.
+heat, or whichever channels the preset's ``env.observation`` names), a ``wide`` view of the
+occupancy and heat belief grids (32 m heading-up, 0.5 m cells: the whole building), the vector
+inputs (the velocity, by default) and A*'s action.
 
 ``fit`` trains the Q-network (``fireugv.agent.networks.QNetwork``) as a classifier of A*'s action
 (cross-entropy, Adam 1e-4, batch 32) and reports its accuracy on the training states, on held-out
@@ -78,10 +79,10 @@ class WideView:
 def collect(maps: str, episodes: int, seed: int, astar_cfg: HeuristicConfig, config: str) -> dict:
     env_cfg = load_run_config(config).env
     env, wide = FireUGVEnv(maps, env_cfg), WideView(env_cfg.observation)
-    rows = {"local": [], "wide": [], "velocity": [], "action": []}
+    rows = {"local": [], "wide": [], "vector": [], "action": []}
     for obs, b, a in expert_steps(env, make_heuristic(astar_cfg), range(seed, seed + episodes)):
-        g, v = obs_to_arrays(obs)
-        for key, x in (("local", g[0]), ("wide", wide(b)), ("velocity", v[0]), ("action", a)):
+        g, v = obs_to_arrays(obs, env_cfg.observation)
+        for key, x in (("local", g[0]), ("wide", wide(b)), ("vector", v[0]), ("action", a)):
             rows[key].append(x)
     env.close()
     return {k: np.array(x, dtype=np.int64 if k == "action" else None) for k, x in rows.items()}
@@ -96,11 +97,21 @@ def replay_split(path: str, held: float = 0.2) -> tuple[dict, dict]:
         parts[0].append({n: x[k:] for n, x in stream.items()})
         parts[1].append({n: x[:k] for n, x in stream.items()})
     train, test = ({"local" if n == "grid" else n: np.concatenate([p[n] for p in part])
-                    for n in ("grid", "velocity", "action")} for part in parts)  # fmt: skip
+                    for n in ("grid", "vector", "action")} for part in parts)  # fmt: skip
     if not len(train["action"]) or not len(test["action"]):
         n = len(train["action"]) + len(test["action"])
         raise SystemExit(f"{path}: too few demonstration transitions to split ({n})")
     return train, test
+
+
+def states(path: str) -> dict:
+    """A ``collect`` file's arrays (one written before the vector inputs were configurable holds
+    ``velocity`` where ``vector`` is)."""
+    with np.load(path) as z:
+        d = dict(z)
+    if "velocity" in d:
+        d["vector"] = d.pop("velocity")
+    return d
 
 
 def episode_split(d: dict, held: float = 0.2) -> tuple[dict, dict]:
@@ -130,7 +141,7 @@ def inputs(d: dict, which: str) -> np.ndarray:
 
 def accuracy(net: QNetwork, x: np.ndarray, d: dict, chunk: int = 512) -> float:
     with torch.no_grad():
-        q = [net(torch.from_numpy(x[i : i + chunk]), torch.from_numpy(d["velocity"][i : i + chunk]))
+        q = [net(torch.from_numpy(x[i : i + chunk]), torch.from_numpy(d["vector"][i : i + chunk]))
              for i in range(0, len(x), chunk)]  # fmt: skip
     return round(float((torch.cat(q).argmax(1).numpy() == d["action"]).mean()), 3)
 
@@ -138,11 +149,11 @@ def accuracy(net: QNetwork, x: np.ndarray, d: dict, chunk: int = 512) -> float:
 def clone(x: np.ndarray, d: dict, steps: int, pad: int, seed: int) -> QNetwork:
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    net = QNetwork(len(Action), x.shape[-1], channels=x.shape[1])
+    net = QNetwork(len(Action), x.shape[-1], channels=x.shape[1], vector=d["vector"].shape[1])
     opt = torch.optim.Adam(net.parameters(), lr=1e-4)
     for _ in range(steps):
         i = rng.integers(0, len(x), 32)
-        logits = net(torch.from_numpy(shift(x[i], pad, rng)), torch.from_numpy(d["velocity"][i]))
+        logits = net(torch.from_numpy(shift(x[i], pad, rng)), torch.from_numpy(d["vector"][i]))
         loss = F.cross_entropy(logits, torch.from_numpy(d["action"][i]))
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -154,10 +165,8 @@ def fit(args) -> dict:
     torch.set_num_threads(1)
     with np.load(args.train) as src:
         is_replay = "demo" in src.files
-    train, held = (
-        replay_split(args.train) if is_replay else episode_split(dict(np.load(args.train)))
-    )
-    test = dict(np.load(args.test))
+    train, held = replay_split(args.train) if is_replay else episode_split(states(args.train))
+    test = states(args.test)
     out = {"train": args.train, "test": args.test, "steps": args.steps, "seed": args.seed,
            "train_states": len(train["action"]), "held_out_states": len(held["action"]),
            "test_states": len(test["action"]), "rows": []}  # fmt: skip

@@ -140,7 +140,7 @@ def make_inputs(d: Path) -> None:
     def checkpoint(name: str, training: bool = False, hidden: int | None = None, **fields) -> None:
         cfg = override(RunConfig(), fields)
         net = build_network(dataclasses.replace(cfg.dqn, hidden=hidden or cfg.dqn.hidden),
-                            cfg.env.observation.size)  # fmt: skip
+                            cfg.env.observation)  # fmt: skip
         ck = {"format": FORMAT, "net": net.state_dict(), "config": to_dict(cfg), "step": 0}
         if training:
             ck |= {"learner": {}, "episodes": 0, "restarts": 0, "recent": [], "rng": {},

@@ -44,12 +44,16 @@ def main() -> None:
     env = None
     for seed in args.seeds:
         pol = DQNPolicy(args.policy, seed=seed)  # as fireugv evaluate seeds it
-        obs_cfg = pol.config.env.observation
+        obs_cfg = pol.obs_cfg
+        if "occupancy" not in obs_cfg.channels:
+            raise SystemExit(f"{args.policy}: its observation has no occupancy crop to read")
+        occ_at = obs_cfg.channels.index("occupancy")  # the shield's channel in the grid
         if args.shield_start is not None:  # act with this shield instead of the policy's own
-            pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell, start=args.shield_start)
+            pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell, start=args.shield_start,
+                                       channel=occ_at)  # fmt: skip
         shield = pol.shield  # a policy without one is read through the default forward shield
         if not isinstance(shield, ForwardShield):
-            shield = ForwardShield(obs_cfg.size, obs_cfg.cell)
+            shield = ForwardShield(obs_cfg.size, obs_cfg.cell, channel=occ_at)
         env = env or gym.make("FireUGV-v0", maps=args.maps, config=pol.config.env)
         obs, info = env.reset(seed=seed)
         hits = collections.Counter()

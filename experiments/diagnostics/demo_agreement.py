@@ -43,9 +43,9 @@ from lab import held_out  # noqa: E402
 N_ACTIONS = len(Action)
 
 
-def greedy(pol: DQNPolicy, grid: np.ndarray, velocity: np.ndarray, chunk: int = 512) -> np.ndarray:
+def greedy(pol: DQNPolicy, grid: np.ndarray, vector: np.ndarray, chunk: int = 512) -> np.ndarray:
     """``pol.greedy`` over [N] states, ``chunk`` at a time."""
-    parts = [pol.greedy(grid[i : i + chunk], velocity[i : i + chunk])
+    parts = [pol.greedy(grid[i : i + chunk], vector[i : i + chunk])
              for i in range(0, len(grid), chunk)]  # fmt: skip
     return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
 
@@ -63,11 +63,11 @@ def agreement(expert: np.ndarray, chosen: np.ndarray) -> dict:
 
 
 def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg: HeuristicConfig):
-    """(grid, velocity, A* action) at every state of ``episodes`` A*-driven episodes."""
+    """(grid, vector, A* action) at every state of ``episodes`` A*-driven episodes."""
     env = gym.make("FireUGV-v0", maps=maps, config=pol.config.env)
     seeds = range(seed, seed + episodes)
     steps = [
-        (*obs_to_arrays(obs), a)
+        (*obs_to_arrays(obs, pol.obs_cfg), a)
         for obs, _, a in expert_steps(env, make_heuristic(astar_cfg), seeds)
     ]
     env.close()
@@ -76,14 +76,14 @@ def fresh_states(pol: DQNPolicy, maps: str, episodes: int, seed: int, astar_cfg:
 
 
 def replay_demos(path: str, n: int, seed: int):
-    """(grid, velocity, action) of up to ``n`` demonstration transitions of a saved replay."""
+    """(grid, vector, action) of up to ``n`` demonstration transitions of a saved replay."""
     streams = saved_demonstrations(path)
-    d = {k: np.concatenate([s[k] for s in streams]) for k in ("grid", "velocity", "action")}
+    d = {k: np.concatenate([s[k] for s in streams]) for k in ("grid", "vector", "action")}
     if not len(d["action"]):
         raise SystemExit(f"{path}: the replay holds no demonstration transitions")
     idx = np.sort(np.random.default_rng(seed).choice(len(d["action"]), min(n, len(d["action"])),
                                                      replace=False))  # fmt: skip
-    return d["grid"][idx], d["velocity"][idx], d["action"][idx]
+    return d["grid"][idx], d["vector"][idx], d["action"][idx]
 
 
 def main(argv: list[str] | None = None) -> dict:

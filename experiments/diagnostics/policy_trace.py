@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import dataclasses
 
 import gymnasium as gym
 import numpy as np
@@ -28,8 +29,8 @@ import numpy as np
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.agent.heuristic import make_heuristic
 from fireugv.agent.policy import DQNPolicy
-from fireugv.agent.shield import ForwardShield
-from fireugv.config import HeuristicConfig
+from fireugv.agent.shield import shield_for
+from fireugv.config import DQNConfig, HeuristicConfig
 from fireugv.reward import nearest_fire_distance
 from fireugv.train import load_run_config, training_env_config
 from fireugv.types import Action
@@ -52,9 +53,9 @@ def main(argv: list[str] | None = None) -> list[dict]:
     else:
         pol = DQNPolicy(args.policy)
         config = pol.config
-        if args.shield:
-            obs_cfg = config.env.observation
-            pol.shield = ForwardShield(obs_cfg.size, obs_cfg.cell)
+        if args.shield:  # the default forward shield over the policy's occupancy channel
+            shielded = dataclasses.replace(DQNConfig(), shield=True)
+            pol.shield = shield_for(shielded, config.env.observation)
     cfg = training_env_config(config) if args.curriculum else config.env
     env = gym.make("FireUGV-v0", maps=args.maps, config=cfg)
     rows = []

@@ -14,6 +14,9 @@ range over the actions allowed in ``s'``, as acting does in ``s``.
 nothing here. Adam, global gradient-norm clipping; the target net is copied every
 ``target_update`` env steps by the trainer. Speed options (``LearnerConfig``) change how the maths
 runs, not what it is: bf16 autocast on AMX, channels-last, ``torch.compile``.
+
+The network's input is the observation ``ObservationConfig`` names: ``obs_to_arrays`` turns the env's
+observation dict into the grid channels and the joined vector inputs, in the config's order.
 """
 
 from __future__ import annotations
@@ -25,9 +28,9 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from ..config import DQNConfig, LearnerConfig
-from ..errors import ConfigError
-from .networks import QNetwork
+from ..config import VECTOR_SIZES, DQNConfig, LearnerConfig, ObservationConfig
+from ..errors import ConfigError, FireUGVError
+from .networks import q_network
 from .shield import shield_for
 
 
@@ -56,14 +59,18 @@ def resolve_device(name: str) -> torch.device:
 
 
 class DQNLearner:
-    def __init__(self, cfg: DQNConfig, speed: LearnerConfig | None = None, n_actions: int = 5,
-                 grid: int = 64, seed: int = 0, cell: float = 0.125):  # fmt: skip
+    """The online and target Q-networks of ``cfg`` over the observation ``obs_cfg`` describes
+    (default: the paper's), their optimiser, and the shield acting and the targets obey."""
+
+    def __init__(self, cfg: DQNConfig, speed: LearnerConfig | None = None, *,
+                 obs_cfg: ObservationConfig | None = None, n_actions: int = 5, seed: int = 0):  # fmt: skip
         self.cfg, self.speed = cfg, speed or LearnerConfig()
+        self.obs_cfg = obs_cfg or ObservationConfig()
         self.device = resolve_device(self.speed.device)
-        self.shield = shield_for(cfg, grid, cell, n_actions)  # NoShield: every action allowed
+        self.shield = shield_for(cfg, self.obs_cfg, n_actions)  # NoShield: every action allowed
         with torch.random.fork_rng():  # seeded initialisation, torch's global stream left as it was
             torch.manual_seed(seed)
-            self.net = QNetwork(n_actions, grid, cfg.hidden, cfg.dueling)
+            self.net = q_network(cfg, self.obs_cfg, n_actions)
         self.net.to(self.device)
         self.target = copy.deepcopy(self.net).requires_grad_(False)
         # fused: one kernel for Adam's element-wise maths (its step was 42 % of an update unfused)
@@ -79,19 +86,20 @@ class DQNLearner:
         self.updates = 0
 
     # ------------------------------------------------------------------ acting
-    def q_values(self, grid: np.ndarray, velocity: np.ndarray, net=None) -> np.ndarray:
-        """Q [B, |A|] for a batch of observations (uint8 grids [B, 2, G, G], velocities [B, 2]),
-        from the online net or ``net`` (a copy of it on the CPU: ``fireugv.learner_thread``)."""
+    def q_values(self, grid: np.ndarray, vector: np.ndarray, net=None) -> np.ndarray:
+        """Q [B, |A|] for a batch of observations (``obs_to_arrays``: uint8 grids [B, C, G, G],
+        vector inputs [B, V]), from the online net or ``net`` (a copy of it on the CPU:
+        ``fireugv.learner_thread``)."""
         net = self._net if net is None else net
         device = next(net.parameters()).device
         with torch.no_grad(), self._autocast(device):
-            return net(*self._tensors(grid, velocity, device)).float().cpu().numpy()
+            return net(*self._tensors(grid, vector, device)).float().cpu().numpy()
 
-    def act(self, grid: np.ndarray, velocity: np.ndarray, epsilon: float,
+    def act(self, grid: np.ndarray, vector: np.ndarray, epsilon: float,
             rng: np.random.Generator, net=None) -> np.ndarray:  # fmt: skip
         """Epsilon-greedy actions [B] (int64): greedy from the online net (or ``net``), random with
         ``epsilon``; both among the actions the shield allows."""
-        q = self.q_values(grid, velocity, net)
+        q = self.q_values(grid, vector, net)
         allowed = self.shield.allowed(grid)
         greedy = np.where(allowed, q, -np.inf).argmax(axis=1)
         explore = rng.random(len(greedy)) < epsilon
@@ -106,8 +114,8 @@ class DQNLearner:
         """One gradient step on ``batch`` (``fireugv.agent.replay.Batch``); returns the loss, the
         mean Q and the |TD errors| [B] for the replay's priorities."""
         c = self.cfg
-        s, v = self._tensors(batch.grid, batch.velocity)
-        s2, v2 = self._tensors(batch.next_grid, batch.next_velocity)
+        s, v = self._tensors(batch.grid, batch.vector)
+        s2, v2 = self._tensors(batch.next_grid, batch.next_vector)
         a = self._to(np.asarray(batch.action, dtype=np.int64))
         r = self._to(np.asarray(batch.reward, dtype=np.float32))
         disc = self._to(np.asarray(batch.discount, dtype=np.float32))
@@ -166,12 +174,12 @@ class DQNLearner:
         self.updates = int(d["updates"])
 
     # ------------------------------------------------------------------ pieces
-    def _tensors(self, grid: np.ndarray, velocity: np.ndarray, device: torch.device | None = None):
+    def _tensors(self, grid: np.ndarray, vector: np.ndarray, device: torch.device | None = None):
         device = self.device if device is None else device
         g = self._to(np.ascontiguousarray(grid), device)
         if self._fmt is torch.channels_last:
             g = g.contiguous(memory_format=torch.channels_last)
-        return g, self._to(np.asarray(velocity, dtype=np.float32), device)
+        return g, self._to(np.asarray(vector, dtype=np.float32), device)
 
     def _to(self, array: np.ndarray, device: torch.device | None = None) -> torch.Tensor:
         """A host array on ``device`` (the learner's): through pinned memory, without waiting, to a
@@ -190,10 +198,45 @@ class DQNLearner:
         return nullcontext()
 
 
-def obs_to_arrays(obs: dict) -> tuple[np.ndarray, np.ndarray]:
-    """A (batched) observation dict -> (grid uint8 [B, 2, G, G], velocity float32 [B, 2])."""
-    occ, heat = np.asarray(obs["occupancy"]), np.asarray(obs["heat"])
-    if occ.ndim == 2:
-        occ, heat = occ[None], heat[None]
-    vel = np.asarray(obs["velocity"], dtype=np.float32).reshape(len(occ), 2)
-    return np.stack([occ, heat], axis=1), vel
+def obs_to_arrays(obs: dict, cfg: ObservationConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The network's input from an observation dict, single or batched (a leading env axis).
+
+    Parameters
+    ----------
+    obs : one key per name in ``cfg.channels``, (S, S) or (B, S, S) uint8, and per name in
+        ``cfg.vector``, (k,) or (B, k) float32 (k = ``VECTOR_SIZES[name]``); other keys are ignored
+    cfg : the observation's config
+
+    Returns
+    -------
+    grid : (B, C, S, S) uint8, the channels in ``cfg.channels`` order
+    vector : (B, V) float32, the vector inputs joined in ``cfg.vector`` order (V = ``cfg.vector_size``)
+    """
+    n_vector = cfg.vector_size  # a vector input it does not know is a ConfigError
+    missing = [k for k in (*cfg.channels, *cfg.vector) if k not in obs]
+    if missing:
+        raise FireUGVError(
+            f"observation: expected the keys env.observation.channels {list(cfg.channels)} and "
+            f".vector {list(cfg.vector)} name; {missing} missing (got {sorted(obs)})"
+        )
+    if not cfg.channels:
+        raise ConfigError("env.observation.channels: expected at least one grid channel, got none")
+    layers = [np.asarray(obs[k]) for k in cfg.channels]
+    if layers[0].ndim == 2:
+        layers = [x[None] for x in layers]
+    shape = (cfg.size, cfg.size)
+    for k, x in zip(cfg.channels, layers):
+        if x.ndim != 3 or x.shape[1:] != shape or x.dtype != np.uint8:
+            raise FireUGVError(f"observation[{k!r}]: expected (B, {cfg.size}, {cfg.size}) uint8 "
+                               f"(env.observation.size), got {x.shape} {x.dtype}")  # fmt: skip
+    grid = np.stack(layers, axis=1)
+    n = len(grid)
+    parts = []
+    for k in cfg.vector:
+        x = np.asarray(obs[k], dtype=np.float32)
+        if x.size != n * VECTOR_SIZES[k]:
+            raise FireUGVError(f"observation[{k!r}]: expected {n} x {VECTOR_SIZES[k]} values, "
+                               f"got shape {x.shape}")  # fmt: skip
+        parts.append(x.reshape(n, VECTOR_SIZES[k]))
+    vector = np.concatenate(parts, axis=1) if parts else np.zeros((n, n_vector), np.float32)
+    return grid, vector

@@ -21,14 +21,17 @@ and a priority update that does nothing, so the learner has one code path.
 
 Storage
 -------
-Observations are stored once. Each sub-env of the vector env owns a column of ring arrays shaped
-``(T, n_envs, ...)`` with ``T = ceil(capacity / n_envs)`` and its own write cursor, so a sub-env
-whose step is not a real transition (``valid`` False: Gymnasium's NEXT_STEP autoreset step) is
-skipped without leaving a hole in its stream. Row ``t`` of a column holds the transition from the
-observation in that row; its next observation is row ``t + 1`` of the same column. The one
-exception is an episode end: after termination the next observation does not matter (discount 0);
-after truncation (a time limit: bootstrap) the final observation is kept in a small side table of
-``_FinalObservations``, freed when the row is overwritten.
+An observation is what the network reads (``fireugv.agent.dqn.obs_to_arrays``): ``channels`` grids
+of ``grid_size`` x ``grid_size`` uint8 and ``vector`` float32 inputs, as many as the observation
+config names (``len(observation.channels)``, ``observation.vector_size``). Observations are stored
+once. Each sub-env of the vector env owns a column of ring arrays shaped ``(T, n_envs, ...)`` with
+``T = ceil(capacity / n_envs)`` and its own write cursor, so a sub-env whose step is not a real
+transition (``valid`` False: Gymnasium's NEXT_STEP autoreset step) is skipped without leaving a
+hole in its stream. Row ``t`` of a column holds the transition from the observation in that row;
+its next observation is row ``t + 1`` of the same column. The one exception is an episode end:
+after termination the next observation does not matter (discount 0); after truncation (a time
+limit: bootstrap) the final observation is kept in a small side table of ``_FinalObservations``,
+freed when the row is overwritten.
 
 A transition becomes sampleable ("ready") once its n-step window is known: ``n_step`` rewards and
 the observation after them written, or an episode end within the window. The newest rows of each
@@ -50,7 +53,13 @@ import numpy as np
 
 from .segment_tree import MaxTree, MinTree, SegmentTree, SumTree
 
-GRID_KEYS = ("occupancy", "heat")  # channels of Batch.grid, in order
+# a state written before the observation was configurable: its keys, and the observation it held
+_OLD_KEYS = {
+    "velocity": "vector",
+    "finals_velocity": "finals_vector",
+    "last_velocity": "last_vector",
+}
+_OLD_CONFIG = {"channels": 2, "vector": 2}  # occupancy and heat; the velocity
 
 
 # ---------------------------------------------------------------------------------------------
@@ -59,14 +68,15 @@ GRID_KEYS = ("occupancy", "heat")  # channels of Batch.grid, in order
 
 @dataclass(frozen=True, eq=False)
 class Batch:
-    """A minibatch of (n-step) transitions; ``B`` the batch size, ``S`` the grid size (64).
+    """A minibatch of (n-step) transitions; ``B`` the batch size, ``C`` the grid channels, ``S``
+    the grid size (64), ``V`` the vector inputs (``observation.channels``, ``.size``, ``.vector``).
 
-    grid : (B, 2, S, S) uint8        observation grids, channels (occupancy, heat)
-    velocity : (B, 2) float32        observed (v [m/s], w [rad/s])
+    grid : (B, C, S, S) uint8        observation grids, in ``observation.channels`` order
+    vector : (B, V) float32          the observation's vector inputs (the paper's: v [m/s], w [rad/s])
     action : (B,) int64              action taken
     reward : (B,) float32            n-step return ``sum_{k<n'} gamma^k r_{t+k}``
-    next_grid : (B, 2, S, S) uint8   observation ``n'`` steps later (zeros after termination)
-    next_velocity : (B, 2) float32   ... its velocity
+    next_grid : (B, C, S, S) uint8   observation ``n'`` steps later (zeros after termination)
+    next_vector : (B, V) float32     ... its vector inputs
     discount : (B,) float32          ``gamma^n' (1 - terminated)``: the bootstrap factor
     weights : (B,) float32           importance-sampling weights (all 1 for uniform replay)
     indices : (B,) int64             buffer slots, for ``update_priorities``
@@ -74,11 +84,11 @@ class Batch:
     """
 
     grid: np.ndarray
-    velocity: np.ndarray
+    vector: np.ndarray
     action: np.ndarray
     reward: np.ndarray
     next_grid: np.ndarray
-    next_velocity: np.ndarray
+    next_vector: np.ndarray
     discount: np.ndarray
     weights: np.ndarray
     indices: np.ndarray
@@ -90,12 +100,12 @@ class _Rows:
     """The checked rows of one ``add`` call, for the valid sub-envs ``envs`` only."""
 
     envs: np.ndarray  # (k,) int64
-    grid: np.ndarray  # (k, 2, S, S) uint8
-    velocity: np.ndarray  # (k, 2) float32
+    grid: np.ndarray  # (k, C, S, S) uint8
+    vector: np.ndarray  # (k, V) float32
     action: np.ndarray  # (k,) int64
     reward: np.ndarray  # (k,) float32
-    next_grid: np.ndarray  # (k, 2, S, S) uint8
-    next_velocity: np.ndarray  # (k, 2) float32
+    next_grid: np.ndarray  # (k, C, S, S) uint8
+    next_vector: np.ndarray  # (k, V) float32
     terminated: np.ndarray  # (k,) bool
     truncated: np.ndarray  # (k,) bool (False where terminated: termination takes precedence)
     demo: np.ndarray  # (k,) bool
@@ -104,19 +114,19 @@ class _Rows:
 class _FinalObservations:
     """Side table of the final observations of truncated episodes; grows when full."""
 
-    def __init__(self, grid_size: int, size: int = 64):
-        self.grid = np.zeros((size, 2, grid_size, grid_size), dtype=np.uint8)
-        self.velocity = np.zeros((size, 2), dtype=np.float32)
+    def __init__(self, grid_size: int, channels: int, vector: int, size: int = 64):
+        self.grid = np.zeros((size, channels, grid_size, grid_size), dtype=np.uint8)
+        self.vector = np.zeros((size, vector), dtype=np.float32)
         self.used = np.zeros(size, dtype=bool)
 
-    def put(self, grid: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+    def put(self, grid: np.ndarray, vector: np.ndarray) -> np.ndarray:
         """Store k observations; returns their ids ((k,) int32)."""
         free = np.flatnonzero(~self.used)
         if free.size < len(grid):
             self._grow(len(self.used) - free.size + len(grid))
             free = np.flatnonzero(~self.used)
         ids = free[: len(grid)]
-        self.grid[ids], self.velocity[ids], self.used[ids] = grid, velocity, True
+        self.grid[ids], self.vector[ids], self.used[ids] = grid, vector, True
         return ids.astype(np.int32)
 
     def free(self, ids: np.ndarray) -> None:
@@ -126,7 +136,9 @@ class _FinalObservations:
         size = max(2 * len(self.used), needed)
         pad = size - len(self.used)
         self.grid = np.concatenate([self.grid, np.zeros((pad, *self.grid.shape[1:]), np.uint8)])
-        self.velocity = np.concatenate([self.velocity, np.zeros((pad, 2), np.float32)])
+        self.vector = np.concatenate(
+            [self.vector, np.zeros((pad, *self.vector.shape[1:]), np.float32)]
+        )
         self.used = np.concatenate([self.used, np.zeros(pad, bool)])
 
 
@@ -140,7 +152,9 @@ class _Storage:
     n_step : steps of the return (1: one-step TD)
     gamma : discount per step
     seed : seed of the buffer's own generator (sampling only)
-    grid_size : side S of the (S, S) occupancy and heat grids
+    grid_size : side S of the (S, S) grid channels
+    channels : C, the grid channels of an observation (``len(observation.channels)``)
+    vector : V, its vector inputs (``observation.vector_size``)
     """
 
     def __init__(
@@ -152,8 +166,15 @@ class _Storage:
         gamma: float = 0.99,
         seed: int = 0,
         grid_size: int = 64,
+        channels: int = 2,
+        vector: int = 2,
     ):
         name = type(self).__name__
+        if channels < 1:
+            raise ValueError(f"{name}: channels: expected >= 1, got {channels}")
+        if vector < 0:
+            raise ValueError(f"{name}: vector: expected >= 0, got {vector}")
+        self.channels, self.vector = int(channels), int(vector)
         if n_envs < 1:
             raise ValueError(f"{name}: n_envs: expected >= 1, got {n_envs}")
         if n_step < 1:
@@ -177,9 +198,9 @@ class _Storage:
         self._allocate()
 
     def _allocate(self) -> None:
-        shape, s = (self.rows, self.n_envs), self.grid_size
-        self._grid = np.zeros((*shape, 2, s, s), dtype=np.uint8)
-        self._velocity = np.zeros((*shape, 2), dtype=np.float32)
+        shape, s, c, v = (self.rows, self.n_envs), self.grid_size, self.channels, self.vector
+        self._grid = np.zeros((*shape, c, s, s), dtype=np.uint8)
+        self._vector = np.zeros((*shape, v), dtype=np.float32)
         self._action = np.zeros(shape, dtype=np.int64)
         self._demo = np.zeros(shape, dtype=bool)
         self._reward = np.zeros(shape, dtype=np.float32)
@@ -187,13 +208,13 @@ class _Storage:
         self._truncated = np.zeros(shape, dtype=bool)
         self._final_id = np.full(shape, -1, dtype=np.int32)  # row -> _FinalObservations id
         self._ready = np.zeros(shape, dtype=bool)
-        self._finals = _FinalObservations(s)
+        self._finals = _FinalObservations(s, c, v)
         self._cursor = np.zeros(self.n_envs, dtype=np.int64)  # next row to write, per sub-env
         self._written = np.zeros(self.n_envs, dtype=np.int64)  # rows ever written, per sub-env
         self._pending = np.zeros(self.n_envs, dtype=np.int64)  # newest rows not yet ready
         # next observation of each sub-env's last transition, to check the stream has no gap
-        self._last_grid = np.zeros((self.n_envs, 2, s, s), dtype=np.uint8)
-        self._last_velocity = np.zeros((self.n_envs, 2), dtype=np.float32)
+        self._last_grid = np.zeros((self.n_envs, c, s, s), dtype=np.uint8)
+        self._last_vector = np.zeros((self.n_envs, v), dtype=np.float32)
         self._continues = np.zeros(self.n_envs, dtype=bool)
 
     def __len__(self) -> int:
@@ -211,7 +232,7 @@ class _Storage:
     def nbytes(self) -> int:
         """Bytes held by the buffer's arrays."""
         arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
-        arrays += [self._finals.grid, self._finals.velocity, self._finals.used]
+        arrays += [self._finals.grid, self._finals.vector, self._finals.used]
         arrays += [t.nodes for t in vars(self).values() if isinstance(t, SegmentTree)]
         return int(sum(a.nbytes for a in arrays))
 
@@ -219,10 +240,10 @@ class _Storage:
 
     def add(
         self,
-        obs: dict[str, np.ndarray],
+        obs: tuple[np.ndarray, np.ndarray],
         action: np.ndarray,
         reward: np.ndarray,
-        next_obs: dict[str, np.ndarray],
+        next_obs: tuple[np.ndarray, np.ndarray],
         terminated: np.ndarray,
         truncated: np.ndarray,
         valid: np.ndarray | None = None,
@@ -232,9 +253,10 @@ class _Storage:
 
         Parameters
         ----------
-        obs, next_obs : ``occupancy``, ``heat`` (n_envs, S, S) uint8; ``velocity`` (n_envs, 2)
-            float32. ``obs[e]`` must be ``next_obs[e]`` of the sub-env's previous transition
-            unless that one ended the episode. ``next_obs`` is kept only on truncation.
+        obs, next_obs : (grid (n_envs, C, S, S) uint8, vector (n_envs, V) float32), as
+            ``obs_to_arrays`` returns them. Sub-env ``e``'s ``obs`` must be its ``next_obs`` of
+            the previous transition unless that one ended the episode. ``next_obs`` is kept only
+            on truncation.
         action : (n_envs,) int; reward : (n_envs,) finite float
         terminated, truncated : (n_envs,) bool, Gymnasium's episode ends (both: terminated)
         valid : (n_envs,) bool, which rows are real transitions (default: all)
@@ -246,17 +268,17 @@ class _Storage:
         self._check_continuity(rows)
         envs, t = rows.envs, self._cursor[rows.envs]
         self._evict(t, envs)
-        self._grid[t, envs], self._velocity[t, envs] = rows.grid, rows.velocity
+        self._grid[t, envs], self._vector[t, envs] = rows.grid, rows.vector
         self._action[t, envs], self._reward[t, envs] = rows.action, rows.reward
         self._demo[t, envs] = rows.demo
         self._terminated[t, envs], self._truncated[t, envs] = rows.terminated, rows.truncated
         cut = rows.truncated
         if cut.any():
-            final = self._finals.put(rows.next_grid[cut], rows.next_velocity[cut])
+            final = self._finals.put(rows.next_grid[cut], rows.next_vector[cut])
             self._final_id[t[cut], envs[cut]] = final
         ended = rows.terminated | rows.truncated
         self._last_grid[envs[~ended]] = rows.next_grid[~ended]
-        self._last_velocity[envs[~ended]] = rows.next_velocity[~ended]
+        self._last_vector[envs[~ended]] = rows.next_vector[~ended]
         self._continues[envs] = ~ended
         self._complete(t, envs, ended)
         self._cursor[envs] = (t + 1) % self.rows
@@ -271,7 +293,7 @@ class _Storage:
             return
         t = (self._cursor[envs] - 1) % self.rows
         self._truncated[t, envs] = True
-        self._final_id[t, envs] = self._finals.put(self._last_grid[envs], self._last_velocity[envs])
+        self._final_id[t, envs] = self._finals.put(self._last_grid[envs], self._last_vector[envs])
         pending = self._pending[envs]
         done_t = [t[k < pending] - k for k in range(self.n_step)]
         done_e = [envs[k < pending] for k in range(self.n_step)]
@@ -310,13 +332,9 @@ class _Storage:
     def _check_add(
         self, obs, action, reward, next_obs, terminated, truncated, valid, demo
     ) -> _Rows:
-        n, s = self.n_envs, self.grid_size
-        grid = np.stack([_array(obs, k, (n, s, s), np.uint8, "obs") for k in GRID_KEYS], axis=1)
-        velocity = _array(obs, "velocity", (n, 2), np.float32, "obs")
-        next_grid = np.stack(
-            [_array(next_obs, k, (n, s, s), np.uint8, "next_obs") for k in GRID_KEYS], axis=1
-        )
-        next_velocity = _array(next_obs, "velocity", (n, 2), np.float32, "next_obs")
+        grid, vector = self._observation(obs, "obs")
+        next_grid, next_vector = self._observation(next_obs, "next_obs")
+        n = self.n_envs
         action = _vector(action, "action", n, np.integer)
         reward = _vector(reward, "reward", n, np.number).astype(np.float32)
         terminated = _vector(terminated, "terminated", n, np.bool_)
@@ -325,29 +343,41 @@ class _Storage:
         demo = np.zeros(n, bool) if demo is None else _vector(demo, "demo", n, np.bool_)
         if (action[valid] < 0).any():
             raise ValueError(f"add: action: expected >= 0, got {action}")
-        for name, value in (("reward", reward), ("obs['velocity']", velocity)):
+        for name, value in (("reward", reward), ("obs vector", vector)):
             if not np.isfinite(value[valid]).all():
                 raise ValueError(f"add: {name}: expected finite values, got {value}")
         envs = np.flatnonzero(valid)
         return _Rows(
             envs=envs,
             grid=grid[envs],
-            velocity=velocity[envs],
+            vector=vector[envs],
             action=action[envs].astype(np.int64),
             reward=reward[envs],
             next_grid=next_grid[envs],
-            next_velocity=next_velocity[envs],
+            next_vector=next_vector[envs],
             terminated=terminated[envs],
             truncated=truncated[envs] & ~terminated[envs],  # termination takes precedence
             demo=demo[envs],
         )
 
+    def _observation(self, obs, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """The (grid, vector) pair ``obs`` of ``add``, checked against the buffer's shapes."""
+        if not isinstance(obs, (tuple, list)) or len(obs) != 2:
+            kind = type(obs).__name__
+            raise ValueError(
+                f"add: {name}: expected a (grid, vector) pair (obs_to_arrays), got {kind}"
+            )
+        n, c, s = self.n_envs, self.channels, self.grid_size
+        grid = _array(obs[0], (n, c, s, s), np.uint8, f"{name} grid")
+        vector = _array(obs[1], (n, self.vector), np.float32, f"{name} vector")
+        return grid, vector
+
     def _check_continuity(self, rows: _Rows) -> None:
         """Row t + 1 stands for row t's next observation: a gap in a stream would be silent."""
         cont = self._continues[rows.envs]
         same_grid = (rows.grid == self._last_grid[rows.envs]).all(axis=(1, 2, 3))
-        same_velocity = (rows.velocity == self._last_velocity[rows.envs]).all(axis=1)
-        gap = cont & ~(same_grid & same_velocity)
+        same_vector = (rows.vector == self._last_vector[rows.envs]).all(axis=1)
+        gap = cont & ~(same_grid & same_vector)
         if gap.any():
             e = int(rows.envs[np.argmax(gap)])
             raise ValueError(
@@ -383,20 +413,20 @@ class _Storage:
         terminated, truncated = self._terminated[last, e], self._truncated[last, e]
         bootstrap = ~(terminated | truncated)  # the window ran n steps inside the episode
         nxt = (t + n_eff)[bootstrap] % self.rows
-        next_grid = np.zeros((len(t), 2, self.grid_size, self.grid_size), dtype=np.uint8)
-        next_velocity = np.zeros((len(t), 2), dtype=np.float32)
+        next_grid = np.zeros((len(t), *self._grid.shape[2:]), dtype=np.uint8)
+        next_vector = np.zeros((len(t), self.vector), dtype=np.float32)
         next_grid[bootstrap] = self._grid[nxt, e[bootstrap]]
-        next_velocity[bootstrap] = self._velocity[nxt, e[bootstrap]]
+        next_vector[bootstrap] = self._vector[nxt, e[bootstrap]]
         final = self._final_id[last[truncated], e[truncated]]
         next_grid[truncated] = self._finals.grid[final]
-        next_velocity[truncated] = self._finals.velocity[final]
+        next_vector[truncated] = self._finals.vector[final]
         return Batch(
             grid=self._grid[t, e],
-            velocity=self._velocity[t, e],
+            vector=self._vector[t, e],
             action=self._action[t, e],
             reward=reward.astype(np.float32),
             next_grid=next_grid,
-            next_velocity=next_velocity,
+            next_vector=next_vector,
             discount=(self.gamma**n_eff * ~terminated).astype(np.float32),
             weights=weights.astype(np.float32),
             indices=indices.astype(np.int64),
@@ -423,6 +453,8 @@ class _Storage:
             "n_step": self.n_step,
             "gamma": self.gamma,
             "grid_size": self.grid_size,
+            "channels": self.channels,
+            "vector": self.vector,
         }
 
     def _sampler_state(self) -> dict[str, np.ndarray]:
@@ -444,7 +476,7 @@ class _Storage:
             "config": np.array(json.dumps(self._config())),
             "rng": np.array(json.dumps(self._rng.bit_generator.state)),
             "finals_grid": self._finals.grid,
-            "finals_velocity": self._finals.velocity,
+            "finals_vector": self._finals.vector,
             "finals_used": self._finals.used,
         }
         for name in _ROW_ARRAYS:
@@ -454,12 +486,18 @@ class _Storage:
         return {**state, **self._sampler_state()}
 
     def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
-        """Restore ``state_dict()`` of a buffer built with the same parameters."""
-        ours, theirs = self._config(), json.loads(str(state["config"]))
+        """Restore ``state_dict()`` of a buffer built with the same parameters. A state written
+        before the observation was configurable (``velocity`` arrays, no ``channels`` or ``vector``
+        in its config) holds the paper's observation: two channels, the velocity's two values."""
+        state = {_OLD_KEYS.get(k, k): v for k, v in state.items()}
+        ours = self._config()
+        theirs = {**_OLD_CONFIG, **json.loads(str(state["config"]))}
         for key, value in ours.items():
             if theirs.get(key) != value:
+                what = {"channels": " grid channels (env.observation.channels)",
+                        "vector": " vector inputs (env.observation.vector)"}.get(key, "")  # fmt: skip
                 raise ValueError(
-                    f"load_state_dict: {key}: expected {value!r} (this buffer), "
+                    f"load_state_dict: {key}: expected {value!r}{what} (this buffer), "
                     f"got {theirs.get(key)!r} (the state)"
                 )
         self._allocate()
@@ -471,7 +509,7 @@ class _Storage:
         for name in _ENV_ARRAYS:
             getattr(self, "_" + name)[:] = state[name]
         self._finals.grid = np.array(state["finals_grid"])
-        self._finals.velocity = np.array(state["finals_velocity"])
+        self._finals.vector = np.array(state["finals_vector"])
         self._finals.used = np.array(state["finals_used"])
         self._rng.bit_generator.state = json.loads(str(state["rng"]))
         self._load_sampler_state(state)
@@ -485,25 +523,27 @@ class _Storage:
         os.replace(tmp, path)
 
     def load(self, path: str | Path) -> None:
-        """Restore a buffer written by ``save``."""
+        """Restore a buffer written by ``save``; a file of another buffer is a ``ValueError``
+        naming it and the parameter that differs."""
         with np.load(path, allow_pickle=False) as data:
-            self.load_state_dict({k: data[k] for k in data.files})
+            state = {k: data[k] for k in data.files}
+        try:
+            self.load_state_dict(state)
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from e
 
 
 # the arrays a checkpoint holds: per row (the filled rows only) and per sub-env
-_ROW_ARRAYS = "grid velocity action reward terminated truncated final_id ready demo".split()
+_ROW_ARRAYS = "grid vector action reward terminated truncated final_id ready demo".split()
 _OPTIONAL = {"demo"}  # added after checkpoints existed
-_ENV_ARRAYS = "cursor written pending last_grid last_velocity continues".split()
+_ENV_ARRAYS = "cursor written pending last_grid last_vector continues".split()
 
 
-def _array(obs: dict, key: str, shape: tuple, dtype: type, name: str) -> np.ndarray:
-    if key not in obs:
-        raise ValueError(f"add: {name}: expected key {key!r}, got keys {sorted(obs)}")
-    value = np.asarray(obs[key])
+def _array(value, shape: tuple, dtype: type, name: str) -> np.ndarray:
+    value = np.asarray(value)
     if value.shape != shape or value.dtype != dtype:
         raise ValueError(
-            f"add: {name}[{key!r}]: expected shape {shape} {np.dtype(dtype)}, "
-            f"got {value.shape} {value.dtype}"
+            f"add: {name}: expected shape {shape} {np.dtype(dtype)}, got {value.shape} {value.dtype}"
         )
     return value
 
@@ -526,7 +566,7 @@ class PrioritizedReplay(_Storage):
 
     Parameters
     ----------
-    capacity, n_envs, n_step, gamma, seed, grid_size : as ``_Storage``
+    capacity, n_envs, n_step, gamma, seed, grid_size, channels, vector : as ``_Storage``
     alpha : priority exponent (0: uniform); the paper's 0.6 for the proportional variant
     beta0, beta1 : importance-sampling exponent at step 0 and from ``beta_steps`` on (<= 1)
     beta_steps : [env steps] length of the linear anneal; set it to the run's total steps
@@ -547,6 +587,8 @@ class PrioritizedReplay(_Storage):
         gamma: float = 0.99,
         seed: int = 0,
         grid_size: int = 64,
+        channels: int = 2,
+        vector: int = 2,
     ):
         if alpha < 0:
             raise ValueError(f"PrioritizedReplay: alpha: expected >= 0, got {alpha}")
@@ -560,9 +602,8 @@ class PrioritizedReplay(_Storage):
             raise ValueError(f"PrioritizedReplay: eps: expected > 0, got {eps}")
         self.alpha, self.eps = alpha, eps
         self.beta0, self.beta1, self.beta_steps = beta0, beta1, int(beta_steps)
-        super().__init__(
-            capacity, n_envs, n_step=n_step, gamma=gamma, seed=seed, grid_size=grid_size
-        )
+        super().__init__(capacity, n_envs, n_step=n_step, gamma=gamma, seed=seed,
+                         grid_size=grid_size, channels=channels, vector=vector)  # fmt: skip
         self._sum = SumTree(self.capacity)  # p_i^alpha
         self._min = MinTree(self.capacity)  # p_i^alpha
         self._max = MaxTree(self.capacity)  # p_i, the raw scale
@@ -673,9 +714,13 @@ def make_replay(
     gamma: float = 0.99,
     seed: int = 0,
     grid_size: int = 64,
+    channels: int = 2,
+    vector: int = 2,
 ) -> Replay:
-    """The replay buffer ``kind`` ("per" or "uniform"; uniform ignores the priority parameters)."""
-    storage = dict(n_step=n_step, gamma=gamma, seed=seed, grid_size=grid_size)
+    """The replay buffer ``kind`` ("per" or "uniform"; uniform ignores the priority parameters)
+    for observations of ``channels`` grids of ``grid_size`` cells and ``vector`` inputs."""
+    storage = dict(n_step=n_step, gamma=gamma, seed=seed, grid_size=grid_size, channels=channels,
+                   vector=vector)  # fmt: skip
     priority = dict(alpha=alpha, beta0=beta0, beta1=beta1, beta_steps=beta_steps, eps=eps)
     if kind == "per":
         return PrioritizedReplay(capacity, n_envs, **priority, **storage)

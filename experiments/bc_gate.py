@@ -1,0 +1,286 @@
+"""The offline gate before a long DQN run: can the Q-network, from a given observation, imitate the
+teacher well enough to drive?
+
+    python experiments/bc_gate.py                       # every channel set, results/bc_gate/
+    python experiments/bc_gate.py --sets paper coarse+search --train-episodes 8 --val-episodes 3 \\
+        --steps 300 --out /tmp/gate                     # a quick look
+
+1. The teacher (the run config's heuristic, the DQN's demonstrator: ``configs/main.yaml``) drives
+   ``--train-episodes`` episodes on maps/train and ``--val-episodes`` fresh ones on maps/val
+   (episode i on map i mod n, as the evaluation does); every state is kept with every channel and
+   vector input ``fireugv.channels`` draws, and the teacher's action.
+2. For each channel set, the Q-network of that many input channels and vector inputs
+   (``fireugv.agent.networks.QNetwork``) is fitted to the teacher's actions on the maps/train states
+   (behaviour cloning: cross-entropy on the Q-values, Adam, ``--steps`` batches of 64).
+3. On the maps/val states it reports (a) agreement: how often its action, among those the forward
+   shield allows, is the teacher's; and (b) closed loop: the cloned network drives the same maps/val
+   episodes greedily (with the shield) and its navigation and extinguishing success is set beside
+   the teacher's.
+
+A channel set passes the gate at agreement >= 90 % and closed-loop navigation >= 80 % of the
+teacher's; a DQN is trained only on a set that passes. maps/train and maps/val only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+ALL_CHANNELS = ("occupancy", "heat", "coarse_occupancy", "coarse_heat", "coarse_unsearched", "trail")
+ALL_VECTOR = ("velocity", "prev_action", "time_left")
+SETS = {
+    "paper": (("occupancy", "heat"), ("velocity",)),
+    "paper+vector": (("occupancy", "heat"), ALL_VECTOR),
+    "coarse": (("occupancy", "heat", "coarse_occupancy", "coarse_heat"), ALL_VECTOR),
+    "coarse+search": (ALL_CHANNELS, ALL_VECTOR),
+}
+VAL_SEED = 300_000  # maps/val episodes of the gate: seeds no training run or other script uses
+AGREEMENT, CLOSED_LOOP = 0.90, 0.80  # the gate
+
+
+def run_config(config: str, channels=ALL_CHANNELS, vector=ALL_VECTOR, max_steps: int = 0):
+    """The run config with the observation's channels and vector inputs set (and the episodes'
+    length, when ``max_steps``)."""
+    from fireugv.train import load_run_config
+
+    cfg = load_run_config(config)
+    obs = dataclasses.replace(cfg.env.observation, channels=tuple(channels), vector=tuple(vector))
+    env = dataclasses.replace(cfg.env, observation=obs, max_steps=max_steps or cfg.env.max_steps)
+    return dataclasses.replace(cfg, env=env)
+
+
+def _one_thread() -> None:
+    import cv2
+    import torch
+
+    cv2.setNumThreads(1)
+    torch.set_num_threads(1)
+
+
+def teacher_episode(job: dict) -> dict:
+    """One teacher episode: every state's channels and vector inputs, its actions, its outcome."""
+    import gymnasium as gym
+
+    import fireugv  # noqa: F401
+    from fireugv.agent.heuristic import make_heuristic
+
+    cfg = job["cfg"]
+    env = gym.make("FireUGV-v0", maps=job["maps"], config=cfg.env)
+    u, teacher = env.unwrapped, make_heuristic(cfg.heuristic)
+    names = [s.name for s in u.specs]
+    obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
+    teacher.reset()
+    states, actions = {k: [] for k in obs}, []
+    while True:
+        a = teacher.act(obs, u.belief())
+        for k, v in obs.items():
+            states[k].append(v)
+        actions.append(a)
+        obs, _, terminated, truncated, info = env.step(a)
+        if terminated or truncated:
+            break
+    env.close()
+    return {"states": {k: np.stack(v) for k, v in states.items()}, "action": np.array(actions),
+            "nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}  # fmt: skip
+
+
+def clone_episode(job: dict) -> dict:
+    """One closed-loop episode of the cloned network (greedy among the actions its shield allows)."""
+    import gymnasium as gym
+    import torch
+
+    import fireugv  # noqa: F401
+    from fireugv.agent.dqn import obs_to_arrays
+    from fireugv.agent.policy import build_network
+    from fireugv.agent.shield import shield_for
+
+    cfg = job["cfg"]
+    obs_cfg = cfg.env.observation
+    net = build_network(cfg.dqn, obs_cfg, job["weights"], "bc_gate")
+    net.eval()
+    shield = shield_for(cfg.dqn, obs_cfg)
+    env = gym.make("FireUGV-v0", maps=job["maps"], config=cfg.env)
+    names = [s.name for s in env.unwrapped.specs]
+    obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
+    while True:
+        grid, vec = obs_to_arrays(obs, obs_cfg)
+        with torch.no_grad():
+            q = net(torch.from_numpy(grid), torch.from_numpy(vec)).numpy()
+        a = int(np.where(shield.allowed(grid), q, -np.inf).argmax(axis=1)[0])
+        obs, _, terminated, truncated, info = env.step(a)
+        if terminated or truncated:
+            break
+    env.close()
+    return {"nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}
+
+
+class _Inline:
+    """``--workers 1``: the episodes in this process, one after the other."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def map(self, fn, jobs):
+        return map(fn, jobs)
+
+
+def pool_of(workers: int):
+    if workers == 1:
+        return _Inline()
+    return ProcessPoolExecutor(workers, mp_context=get_context("spawn"), initializer=_one_thread)
+
+
+def collect(pool, cfg, maps: str, episodes: int, seed0: int) -> list[dict]:
+    jobs = [{"cfg": cfg, "maps": maps, "seed": seed0 + i, "episode": i} for i in range(episodes)]
+    return list(pool.map(teacher_episode, jobs))
+
+
+def stack(episodes: list[dict], channels, vector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(grid [N, C, S, S] uint8, vector [N, V] float32, action [N]) of a channel set."""
+    grid = np.concatenate([np.stack([e["states"][c] for c in channels], axis=1) for e in episodes])
+    vec = np.concatenate([np.concatenate([e["states"][v] for v in vector], axis=1) for e in episodes])
+    return grid, vec.astype(np.float32), np.concatenate([e["action"] for e in episodes])
+
+
+def fit(cfg, grid, vec, action, steps: int, seed: int, lr: float = 3e-4):
+    """The Q-network fitted to the teacher's actions (Q-values as logits)."""
+    import torch
+
+    from fireugv.agent.policy import build_network
+
+    torch.manual_seed(seed)
+    net = build_network(cfg.dqn, cfg.env.observation)
+    opt = torch.optim.Adam(net.parameters(), lr=lr)
+    rng = np.random.default_rng(seed)
+    g, v, a = torch.from_numpy(grid), torch.from_numpy(vec), torch.from_numpy(action).long()
+    for _ in range(steps):
+        idx = torch.from_numpy(rng.integers(len(a), size=64))
+        loss = torch.nn.functional.cross_entropy(net(g[idx], v[idx]), a[idx])
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    net.eval()
+    return net
+
+
+def agreement(cfg, net, grid, vec, action) -> float:
+    """Share of states where the network's shielded greedy action is the teacher's."""
+    import torch
+
+    from fireugv.agent.shield import shield_for
+
+    shield = shield_for(cfg.dqn, cfg.env.observation)
+    hits = 0
+    with torch.no_grad():
+        for i in range(0, len(action), 512):
+            q = net(torch.from_numpy(grid[i : i + 512]), torch.from_numpy(vec[i : i + 512])).numpy()
+            q = np.where(shield.allowed(grid[i : i + 512]), q, -np.inf)
+            hits += int((q.argmax(axis=1) == action[i : i + 512]).sum())
+    return hits / max(1, len(action))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--config", default=str(ROOT / "configs" / "main.yaml"), help="run config (teacher, network)")
+    ap.add_argument("--sets", nargs="+", default=list(SETS), choices=list(SETS), help="channel sets")
+    ap.add_argument("--train-episodes", type=int, default=30, help="teacher episodes on maps/train")
+    ap.add_argument("--val-episodes", type=int, default=12, help="fresh teacher and closed-loop episodes on maps/val")
+    ap.add_argument("--steps", type=int, default=4000, help="behaviour-cloning batches of 64")
+    ap.add_argument("--max-steps", type=int, default=0, help="episode length (default: the config's)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default=str(ROOT / "results" / "bc_gate"))
+    args = ap.parse_args(argv)
+    for flag in ("train_episodes", "val_episodes", "steps", "workers"):
+        if getattr(args, flag) < 1:
+            ap.error(f"--{flag.replace('_', '-')}: expected at least 1")
+    import torch
+
+    torch.set_num_threads(max(1, args.workers))
+    train_maps, val_maps = str(ROOT / "maps" / "train"), str(ROOT / "maps" / "val")
+    if args.max_steps < 0:
+        ap.error("--max-steps: expected 0 (the config's) or more")
+    full = run_config(args.config, max_steps=args.max_steps)
+    t0 = time.perf_counter()
+    with pool_of(args.workers) as pool:
+        train = collect(pool, full, train_maps, args.train_episodes, args.seed)
+        val = collect(pool, full, val_maps, args.val_episodes, VAL_SEED + args.seed)
+        t_collect = time.perf_counter() - t0
+        teacher_nav = float(np.mean([e["nav"] for e in val]))
+        teacher_ext = float(np.mean([e["ext"] for e in val]))
+        rows = []
+        for name in args.sets:
+            channels, vector = SETS[name]
+            cfg = run_config(args.config, channels, vector, args.max_steps)
+            t1 = time.perf_counter()
+            net = fit(cfg, *stack(train, channels, vector), args.steps, args.seed)
+            agree = agreement(cfg, net, *stack(val, channels, vector))
+            weights = {k: v.clone() for k, v in net.state_dict().items()}
+            jobs = [{"cfg": cfg, "maps": val_maps, "seed": VAL_SEED + args.seed + i, "episode": i,
+                     "weights": weights} for i in range(args.val_episodes)]  # fmt: skip
+            loop = list(pool.map(clone_episode, jobs))
+            nav, ext = float(np.mean([e["nav"] for e in loop])), float(np.mean([e["ext"] for e in loop]))
+            passed = agree >= AGREEMENT and nav >= CLOSED_LOOP * teacher_nav
+            rows.append({"set": name, "channels": list(channels), "vector": list(vector),
+                         "agreement": agree, "nav": nav, "ext": ext, "passed": bool(passed),
+                         "minutes": (time.perf_counter() - t1) / 60})  # fmt: skip
+            print(f"{name}: agreement {agree:.1%}, closed loop nav {nav:.0%} ext {ext:.0%} "
+                  f"(teacher {teacher_nav:.0%} / {teacher_ext:.0%}): {'PASS' if passed else 'fail'}")  # fmt: skip
+    train_states = int(sum(len(e["action"]) for e in train))
+    val_states = int(sum(len(e["action"]) for e in val))
+    res = {"settings": vars(args) | {"train_states": train_states, "val_states": val_states,
+                                     "collect_minutes": t_collect / 60},
+           "teacher": {"nav": teacher_nav, "ext": teacher_ext}, "rows": rows}  # fmt: skip
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "gate.json").write_text(json.dumps(res, indent=1))
+    (out / "README.md").write_text(report(res))
+    print(report(res))
+    return 0
+
+
+def report(res: dict) -> str:
+    s, t = res["settings"], res["teacher"]
+    lines = [
+        "# The offline gate: behaviour cloning of the teacher, per channel set",
+        "",
+        f"Teacher: the run config's heuristic (`{Path(s['config']).name}`), {s['train_episodes']} "
+        f"maps/train episodes ({s['train_states']} states) to fit on, {s['val_episodes']} fresh "
+        f"maps/val episodes ({s['val_states']} states) to measure on; {s['steps']} batches of 64, "
+        f"seed {s['seed']}. The teacher on those maps/val episodes: navigation {t['nav']:.0%}, "
+        f"extinguishing {t['ext']:.0%}.",
+        "",
+        f"Gate: agreement >= {AGREEMENT:.0%} and closed-loop navigation >= {CLOSED_LOOP:.0%} of the "
+        "teacher's.",
+        "",
+        "| channel set | grid channels | vector inputs | agreement on maps/val states | closed-loop navigation | closed-loop extinguishing | gate |",
+        "|---|---|---|---:|---:|---:|---|",
+    ]
+    for r in res["rows"]:
+        lines.append(f"| {r['set']} | {', '.join(r['channels'])} | {', '.join(r['vector'])} | "
+                     f"{r['agreement']:.1%} | {r['nav']:.0%} | {r['ext']:.0%} | "
+                     f"{'pass' if r['passed'] else 'fail'} |")  # fmt: skip
+    cmd = (f"python experiments/bc_gate.py --train-episodes {s['train_episodes']} --val-episodes "
+           f"{s['val_episodes']} --steps {s['steps']} --seed {s['seed']}")  # fmt: skip
+    if s["max_steps"]:
+        cmd += f" --max-steps {s['max_steps']}"
+    if s["sets"] != list(SETS):
+        cmd += " --sets " + " ".join(s["sets"])
+    lines += ["", f"Command: `{cmd}`", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
