@@ -16,6 +16,9 @@ teacher well enough to drive?
    shield allows, is the teacher's; and (b) closed loop: the cloned network drives the same maps/val
    episodes greedily (with the shield) and its navigation and extinguishing success is set beside
    the teacher's.
+4. ``--dagger K``: K rounds of DAgger (Ross et al. 2011) after that: the clone drives
+   ``--train-episodes`` new maps/train episodes, the teacher labels every state it visits, and the
+   network is fitted again on all the states so far; each round is a row.
 
 A channel set passes the gate at agreement >= 90 % and closed-loop navigation >= 80 % of the
 teacher's; a DQN is trained only on a set that passes. maps/train and maps/val only.
@@ -44,6 +47,7 @@ SETS = {
     "coarse+search": (ALL_CHANNELS, ALL_VECTOR),
 }
 VAL_SEED = 300_000  # maps/val episodes of the gate: seeds no training run or other script uses
+DAGGER_SEED = 400_000  # maps/train episodes of DAgger round k: DAGGER_SEED * k + i
 AGREEMENT, CLOSED_LOOP = 0.90, 0.80  # the gate
 
 
@@ -142,6 +146,45 @@ def pool_of(workers: int):
     return ProcessPoolExecutor(workers, mp_context=get_context("spawn"), initializer=_one_thread)
 
 
+def dagger_episode(job: dict) -> dict:
+    """One maps/train episode driven by the cloned network, every state labelled with the action
+    the teacher, following along on the same belief, takes there (DAgger, Ross et al. 2011)."""
+    import gymnasium as gym
+    import torch
+
+    import fireugv  # noqa: F401
+    from fireugv.agent.dqn import obs_to_arrays
+    from fireugv.agent.heuristic import make_heuristic
+    from fireugv.agent.policy import build_network
+    from fireugv.agent.shield import shield_for
+
+    cfg = job["cfg"]
+    obs_cfg = cfg.env.observation
+    net = build_network(cfg.dqn, obs_cfg, job["weights"], "bc_gate")
+    net.eval()
+    shield = shield_for(cfg.dqn, obs_cfg)
+    env = gym.make("FireUGV-v0", maps=job["maps"], config=cfg.env)
+    u, teacher = env.unwrapped, make_heuristic(cfg.heuristic)
+    names = [s.name for s in u.specs]
+    obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
+    teacher.reset()
+    states, labels = {k: [] for k in obs}, []
+    while True:
+        labels.append(teacher.act(obs, u.belief()))
+        for k, v in obs.items():
+            states[k].append(v)
+        grid, vec = obs_to_arrays(obs, obs_cfg)
+        with torch.no_grad():
+            q = net(torch.from_numpy(grid), torch.from_numpy(vec)).numpy()
+        a = int(np.where(shield.allowed(grid), q, -np.inf).argmax(axis=1)[0])
+        obs, _, terminated, truncated, info = env.step(a)
+        if terminated or truncated:
+            break
+    env.close()
+    return {"states": {k: np.stack(v) for k, v in states.items()}, "action": np.array(labels),
+            "nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}  # fmt: skip
+
+
 def collect(pool, cfg, maps: str, episodes: int, seed0: int) -> list[dict]:
     jobs = [{"cfg": cfg, "maps": maps, "seed": seed0 + i, "episode": i} for i in range(episodes)]
     return list(pool.map(teacher_episode, jobs))
@@ -199,6 +242,8 @@ def main(argv=None) -> int:
     ap.add_argument("--val-episodes", type=int, default=12, help="fresh teacher and closed-loop episodes on maps/val")
     ap.add_argument("--steps", type=int, default=4000, help="behaviour-cloning batches of 64")
     ap.add_argument("--max-steps", type=int, default=0, help="episode length (default: the config's)")
+    ap.add_argument("--dagger", type=int, default=0,
+                    help="DAgger rounds: the clone drives --train-episodes more maps/train episodes, the teacher labels them, refit")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default=str(ROOT / "results" / "bc_gate"))
@@ -210,8 +255,8 @@ def main(argv=None) -> int:
 
     torch.set_num_threads(max(1, args.workers))
     train_maps, val_maps = str(ROOT / "maps" / "train"), str(ROOT / "maps" / "val")
-    if args.max_steps < 0:
-        ap.error("--max-steps: expected 0 (the config's) or more")
+    if args.max_steps < 0 or args.dagger < 0:
+        ap.error("--max-steps, --dagger: expected 0 or more")
     full = run_config(args.config, max_steps=args.max_steps)
     t0 = time.perf_counter()
     with pool_of(args.workers) as pool:
@@ -224,20 +269,29 @@ def main(argv=None) -> int:
         for name in args.sets:
             channels, vector = SETS[name]
             cfg = run_config(args.config, channels, vector, args.max_steps)
-            t1 = time.perf_counter()
-            net = fit(cfg, *stack(train, channels, vector), args.steps, args.seed)
-            agree = agreement(cfg, net, *stack(val, channels, vector))
-            weights = {k: v.clone() for k, v in net.state_dict().items()}
-            jobs = [{"cfg": cfg, "maps": val_maps, "seed": VAL_SEED + args.seed + i, "episode": i,
-                     "weights": weights} for i in range(args.val_episodes)]  # fmt: skip
-            loop = list(pool.map(clone_episode, jobs))
-            nav, ext = float(np.mean([e["nav"] for e in loop])), float(np.mean([e["ext"] for e in loop]))
-            passed = agree >= AGREEMENT and nav >= CLOSED_LOOP * teacher_nav
-            rows.append({"set": name, "channels": list(channels), "vector": list(vector),
-                         "agreement": agree, "nav": nav, "ext": ext, "passed": bool(passed),
-                         "minutes": (time.perf_counter() - t1) / 60})  # fmt: skip
-            print(f"{name}: agreement {agree:.1%}, closed loop nav {nav:.0%} ext {ext:.0%} "
-                  f"(teacher {teacher_nav:.0%} / {teacher_ext:.0%}): {'PASS' if passed else 'fail'}")  # fmt: skip
+            data, weights = list(train), None
+            for k in range(args.dagger + 1):
+                t1 = time.perf_counter()
+                if k:  # the clone drives, the teacher labels, the data grows
+                    jobs = [{"cfg": cfg, "maps": train_maps, "seed": DAGGER_SEED * k + args.seed + i,
+                             "episode": i, "weights": weights} for i in range(args.train_episodes)]  # fmt: skip
+                    data += list(pool.map(dagger_episode, jobs))
+                net = fit(cfg, *stack(data, channels, vector), args.steps, args.seed)
+                agree = agreement(cfg, net, *stack(val, channels, vector))
+                weights = {key: v.clone() for key, v in net.state_dict().items()}
+                jobs = [{"cfg": cfg, "maps": val_maps, "seed": VAL_SEED + args.seed + i, "episode": i,
+                         "weights": weights} for i in range(args.val_episodes)]  # fmt: skip
+                loop = list(pool.map(clone_episode, jobs))
+                nav = float(np.mean([e["nav"] for e in loop]))
+                ext = float(np.mean([e["ext"] for e in loop]))
+                passed = agree >= AGREEMENT and nav >= CLOSED_LOOP * teacher_nav
+                states = int(sum(len(e["action"]) for e in data))
+                rows.append({"set": name, "dagger": k, "channels": list(channels), "vector": list(vector),
+                             "train_states": states, "agreement": agree, "nav": nav, "ext": ext,
+                             "passed": bool(passed), "minutes": (time.perf_counter() - t1) / 60})  # fmt: skip
+                print(f"{name} (DAgger {k}, {states} states): agreement {agree:.1%}, closed loop nav "
+                      f"{nav:.0%} ext {ext:.0%} (teacher {teacher_nav:.0%} / {teacher_ext:.0%}): "
+                      f"{'PASS' if passed else 'fail'}")  # fmt: skip
     train_states = int(sum(len(e["action"]) for e in train))
     val_states = int(sum(len(e["action"]) for e in val))
     res = {"settings": vars(args) | {"train_states": train_states, "val_states": val_states,
@@ -265,15 +319,17 @@ def report(res: dict) -> str:
         f"Gate: agreement >= {AGREEMENT:.0%} and closed-loop navigation >= {CLOSED_LOOP:.0%} of the "
         "teacher's.",
         "",
-        "| channel set | grid channels | vector inputs | agreement on maps/val states | closed-loop navigation | closed-loop extinguishing | gate |",
-        "|---|---|---|---:|---:|---:|---|",
+        "| channel set | grid channels | vector inputs | DAgger rounds | states fitted | agreement on maps/val states | closed-loop navigation | closed-loop extinguishing | gate |",
+        "|---|---|---|---:|---:|---:|---:|---:|---|",
     ]
     for r in res["rows"]:
         lines.append(f"| {r['set']} | {', '.join(r['channels'])} | {', '.join(r['vector'])} | "
-                     f"{r['agreement']:.1%} | {r['nav']:.0%} | {r['ext']:.0%} | "
+                     f"{r['dagger']} | {r['train_states']} | {r['agreement']:.1%} | {r['nav']:.0%} | {r['ext']:.0%} | "
                      f"{'pass' if r['passed'] else 'fail'} |")  # fmt: skip
     cmd = (f"python experiments/bc_gate.py --train-episodes {s['train_episodes']} --val-episodes "
            f"{s['val_episodes']} --steps {s['steps']} --seed {s['seed']}")  # fmt: skip
+    if s["dagger"]:
+        cmd += f" --dagger {s['dagger']}"
     if s["max_steps"]:
         cmd += f" --max-steps {s['max_steps']}"
     if s["sets"] != list(SETS):

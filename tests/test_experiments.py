@@ -449,13 +449,16 @@ def test_the_bc_gate_runs_end_to_end_on_a_tiny_budget(tmp_path):
     agreement and closed-loop success in the table."""
     gate = runpy.run_path(str(ROOT / "experiments" / "bc_gate.py"))
     rc = gate["main"](["--sets", "paper", "coarse+search", "--train-episodes", "1", "--val-episodes", "1",
-                       "--steps", "3", "--max-steps", "25", "--workers", "1", "--out", str(tmp_path)])  # fmt: skip
+                       "--steps", "3", "--max-steps", "25", "--workers", "1", "--dagger", "1",
+                       "--out", str(tmp_path)])  # fmt: skip
     assert rc == 0
     res = json.loads((tmp_path / "gate.json").read_text())
-    assert [r["set"] for r in res["rows"]] == ["paper", "coarse+search"]
+    assert [(r["set"], r["dagger"]) for r in res["rows"]] == [
+        ("paper", 0), ("paper", 1), ("coarse+search", 0), ("coarse+search", 1)]
+    assert [r["train_states"] for r in res["rows"]] == [25, 50, 25, 50]  # a round adds its episodes
     assert res["settings"]["train_states"] == 25 and res["settings"]["val_states"] == 25
     for r in res["rows"]:
         assert 0.0 <= r["agreement"] <= 1.0 and r["nav"] in (0.0, 1.0) and isinstance(r["passed"], bool)
-    assert res["rows"][1]["channels"][-1] == "trail" and "prev_action" in res["rows"][1]["vector"]
+    assert res["rows"][3]["channels"][-1] == "trail" and "prev_action" in res["rows"][3]["vector"]
     text = (tmp_path / "README.md").read_text()
-    assert "| coarse+search |" in text and "--sets paper coarse+search" in text
+    assert "| coarse+search |" in text and "--dagger 1" in text and "--sets paper coarse+search" in text
