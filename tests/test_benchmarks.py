@@ -140,6 +140,18 @@ def test_bench_agent_sb3_side(tmp_path):
     assert ep["steps"] == 3 and not ep["ext_success"]
 
 
+def test_bench_channels_runs_small(tmp_path):
+    import bench_channels
+
+    assert bench_channels.main(["--maps", str(ROOT / "maps" / "val" / "z_corridor_a.yaml"),
+                                "--steps", "4", "--capacity", "64", "--json", str(tmp_path / "c.json")]) == 0  # fmt: skip
+    res = json.loads((tmp_path / "c.json").read_text())
+    rows = {r["set"]: r for r in res["rows"]}
+    assert rows["paper"]["channels"] == 2 and rows["coarse+search"]["channels"] == 6
+    assert rows["coarse+search"]["vector"] == 8 and all(r["observe_ms"] > 0 for r in rows.values())
+    assert rows["coarse+search"]["replay_gb"] > rows["paper"]["replay_gb"] > 0
+
+
 def test_bench_searcher_runs_small(tmp_path):
     import bench_searcher
 
