@@ -45,13 +45,15 @@ SETS = {
     "paper+vector": (("occupancy", "heat"), ALL_VECTOR),
     "coarse": (("occupancy", "heat", "coarse_occupancy", "coarse_heat"), ALL_VECTOR),
     "coarse+search": (ALL_CHANNELS, ALL_VECTOR),
+    "coarse+search+cost": ((*ALL_CHANNELS, "cost_to_go"), ALL_VECTOR),
 }
 VAL_SEED = 300_000  # maps/val episodes of the gate: seeds no training run or other script uses
 DAGGER_SEED = 400_000  # maps/train episodes of DAgger round k: DAGGER_SEED * k + i
 AGREEMENT, CLOSED_LOOP = 0.90, 0.80  # the gate
 
 
-def run_config(config: str, channels=ALL_CHANNELS, vector=ALL_VECTOR, max_steps: int = 0):
+def run_config(config: str, channels=(*ALL_CHANNELS, "cost_to_go"), vector=ALL_VECTOR,
+               max_steps: int = 0):
     """The run config with the observation's channels and vector inputs set (and the episodes'
     length, when ``max_steps``)."""
     from fireugv.train import load_run_config

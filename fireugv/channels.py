@@ -15,6 +15,10 @@ cut from its pooled grid with the same heading-up crop as the local channels:
 - "coarse_heat": each coarse cell's hottest reading (max-pooled: a fire stays at full heat);
 - "coarse_unsearched": the share of the cell's floor (not believed occupied) the camera has not
   looked at, 0-255;
+- "cost_to_go": the path length over the believed-free floor (0.3 m blocks) to the nearest floor
+  still to search (a frontier, or floor the camera never looked at: ``mapping.frontier``), 0 there
+  rising to 254 at ``COST_RANGE``, 255 where no such floor is in reach: downhill is the way to
+  search next;
 - "trail": 255 where the robot is, fading linearly to 0 over ``trail_steps`` steps since it was last
   in a cell (the channel's memory, cleared by ``reset``).
 """
@@ -30,11 +34,14 @@ from .config import ObservationConfig
 from .errors import ConfigError
 from .geometry import Pose2
 from .grid import GridSpec
+from .mapping.frontier import search_distance
 from .types import Belief
 
 UNKNOWN = 128  # occupancy value of never-seen cells (and of everything beyond the grid)
 OCCUPIED_U8 = 170  # an occupancy reading at or above this is believed an obstacle
 LOCAL = ("occupancy", "heat")  # drawn by fireugv.observation.ObservationBuilder itself
+COST_RANGE = 32.0  # [m] the path length "cost_to_go" reads 254 at (the coarse window's side)
+COST_CELL = 0.3  # [m] blocks of the cost-to-go wave: fine enough that a 0.9 m door stays open
 
 
 def crop_matrix(spec: GridSpec, pose: Pose2, size: int, cell: float) -> np.ndarray:
@@ -129,6 +136,17 @@ class CoarseMap:
         return self._cache["unsearched"]
 
 
+    def cost_to_go(self) -> tuple[GridSpec, np.ndarray]:
+        """(its grid, 0-255 image): path length to the nearest floor still to search."""
+        if "cost" not in self._cache:
+            b = self._belief
+            spec, dist = search_distance(b.occupancy, b.searched, b.spec, COST_CELL, COST_RANGE)
+            img = np.clip(np.rint(dist * (spec.resolution * 254.0 / COST_RANGE)), 0, 254)
+            self._cache["cost"] = np.where(dist < 0, 255, img).astype(np.uint8)
+            self._cache["cost_spec"] = spec
+        return self._cache["cost_spec"], self._cache["cost"]
+
+
 class CoarseOccupancy:
     name = "coarse_occupancy"
 
@@ -148,6 +166,14 @@ class CoarseUnsearched:
 
     def draw(self, m: CoarseMap, pose: Pose2, cfg: ObservationConfig) -> np.ndarray:
         return crop(m.unsearched(), m.spec, pose, cfg.size, cfg.coarse_cell, 0, nearest=True)
+
+
+class CostToGo:
+    name = "cost_to_go"
+
+    def draw(self, m: CoarseMap, pose: Pose2, cfg: ObservationConfig) -> np.ndarray:
+        spec, img = m.cost_to_go()
+        return crop(img, spec, pose, cfg.size, cfg.coarse_cell, 255, nearest=True)
 
 
 class Trail:
@@ -176,7 +202,7 @@ class Trail:
         return crop(img, m.spec, pose, cfg.size, cfg.coarse_cell, 0, nearest=True)
 
 
-CHANNELS = {c.name: c for c in (CoarseOccupancy, CoarseHeat, CoarseUnsearched, Trail)}
+CHANNELS = {c.name: c for c in (CoarseOccupancy, CoarseHeat, CoarseUnsearched, CostToGo, Trail)}
 """the coarse channels by name (the local ones, ``LOCAL``, are the builder's own)"""
 
 

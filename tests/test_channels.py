@@ -23,7 +23,8 @@ from fireugv.observation import UNKNOWN, ObservationBuilder
 from fireugv.types import Belief
 
 FINE = GridSpec(-8.0, -8.0, 0.1, 160, 160)  # 16 m at 0.1 m: 32 coarse cells of 0.5 m
-ALL = ("occupancy", "heat", "coarse_occupancy", "coarse_heat", "coarse_unsearched", "trail")
+ALL = ("occupancy", "heat", "coarse_occupancy", "coarse_heat", "coarse_unsearched", "trail",
+       "cost_to_go")
 
 
 def belief(pose=None, occupancy=None, heat=None, searched=None) -> Belief:
@@ -78,6 +79,29 @@ def test_unsearched_is_the_share_of_floor_the_camera_has_not_looked_at():
     # no searched mask (a LiDAR-only robot): all floor still to search
     none = CoarseChannels(cfg()).draw(dataclasses.replace(belief(), searched=None), 0)
     assert none["coarse_unsearched"][pixel_of(1.25, 0.25)] == 255
+
+
+def test_cost_to_go_falls_toward_the_floor_still_to_search():
+    """A corridor along x (free, walls 0.4 m thick, unknown beyond): its floor past x = 3 m is
+    unsearched, and its west end at x = -6 m opens onto unknown. From the robot at x = 0 the field
+    falls eastward, is 0 on the unsearched floor and 255 on walls and the unknown."""
+    occ = np.full(FINE.shape, UNKNOWN, np.uint8)
+    rows = lambda y0, y1: slice(int((y0 + 8) * 10), int((y1 + 8) * 10))  # noqa: E731
+    cols = slice(int((-6 + 8) * 10), int((7 + 8) * 10))
+    occ[rows(-0.6, 0.6), cols] = 0
+    occ[rows(-1.0, -0.6), cols] = occ[rows(0.6, 1.0), cols] = 255
+    occ[rows(-1.0, 1.0), int((7 + 8) * 10) : int((7.4 + 8) * 10)] = 255  # closed east end
+    searched = np.zeros(FINE.shape, bool)
+    searched[:, : int((3 + 8) * 10)] = True
+    out = CoarseChannels(cfg()).draw(belief(occupancy=occ, searched=searched), 0)["cost_to_go"]
+    along = [int(out[pixel_of(x, 0.25)]) for x in (0.25, 1.25, 2.25)]
+    assert along[0] > along[1] > along[2] > 0, along
+    assert out[pixel_of(4.25, 0.25)] == 0 and out[pixel_of(6.25, 0.25)] == 0
+    assert out[pixel_of(0.25, 0.75)] == 255 and out[pixel_of(0.25, 3.25)] == 255  # wall, unknown
+    # 3 m to the unsearched floor against 6 m to the west end: about 3 m of the 32 m scale
+    assert abs(along[0] - 254 * 2.75 / 32) < 254 * 0.6 / 32
+    west = [int(out[pixel_of(x, 0.25)]) for x in (-3.25, -4.75)]
+    assert west[0] > west[1], west  # west of the middle, downhill is the open end
 
 
 def test_the_trail_fades_over_trail_steps_and_reset_clears_it():

@@ -31,6 +31,43 @@ FREE_U8, OCCUPIED_U8 = 90, 170  # occupancy thresholds, as the A* baseline's def
 NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
 
 
+def search_goals(occupancy_u8: np.ndarray, searched: np.ndarray | None, k: int,
+                 robot: tuple[int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(free, goal) uint8 0/1 masks over the k x k blocks (rules 1 and 2): known-free blocks, and
+    those of them next to unknown ones or with floor the camera never looked at (patches narrower
+    than two blocks left out). ``robot``: its block counts as free whatever the map says."""
+    blocked, unknown = block_occupancy(occupancy_u8, k, FREE_U8, OCCUPIED_U8)
+    blocked, unknown = blocked.view(np.uint8), unknown.view(np.uint8)  # 0/1, for the arithmetic
+    free = (1 - blocked) & (1 - unknown)
+    if robot is not None:
+        free[robot] = 1
+    looked = (block_any(searched, k) if searched is not None else np.zeros_like(free, bool)).view(np.uint8)
+    fresh = cv2.morphologyEx(free & (1 - looked), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
+    goal = free & (cv2.dilate(unknown, np.ones((3, 3), np.uint8)) | fresh)
+    return free, goal
+
+
+def search_distance(occupancy_u8: np.ndarray, searched: np.ndarray | None, spec: GridSpec,
+                    cell: float = 0.3, reach: float = 40.0) -> tuple[GridSpec, np.ndarray]:  # fmt: skip
+    """The path length [blocks] from every known-free block to the nearest goal (rules 1-3, the
+    wave run from the goals instead of the robot), over ``spec.coarsened(k)`` for ``cell``: 0 on a
+    goal, -1 where no goal is within ``reach`` [m] (or on blocked and unknown blocks). Going
+    downhill from any block leads to the nearest floor still to search."""
+    k = max(1, int(round(cell / spec.resolution)))
+    coarse = spec.coarsened(k)
+    free, goal = search_goals(occupancy_u8, searched, k)
+    dist = np.full(coarse.shape, -1, dtype=np.int32)
+    dist[goal.astype(bool)] = 0
+    wave, seen, kernel = goal.copy(), goal.copy(), np.ones((3, 3), np.uint8)
+    for step in range(1, int(reach / coarse.resolution) + 1):
+        wave = cv2.dilate(wave, kernel) & free & (1 - seen)
+        if not cv2.countNonZero(wave):
+            break
+        dist[wave.astype(bool)] = step
+        seen |= wave
+    return coarse, dist
+
+
 def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, pose: Pose2,
                 half: float, cell: float = 0.3, skip: float = 0.8,
                 reach: float = 40.0) -> tuple[tuple[float, float], tuple[float, float]] | None:  # fmt: skip
@@ -42,16 +79,10 @@ def search_exit(occupancy_u8: np.ndarray, searched: np.ndarray, spec: GridSpec, 
     k = max(1, int(round(cell / spec.resolution)))
     coarse = spec.coarsened(k)
     h, w = coarse.shape
-    blocked, unknown = block_occupancy(occupancy_u8, k, FREE_U8, OCCUPIED_U8)
-    blocked, unknown = blocked.view(np.uint8), unknown.view(np.uint8)  # 0/1, for the arithmetic
-    free = (1 - blocked) & (1 - unknown)
     (sr, sc), inside = coarse.world_to_cell(np.array([pose.x, pose.y]))
     if not inside:
         return None
-    free[sr, sc] = 1  # the robot stands on its block, whatever the map says
-    looked = block_any(searched, k).view(np.uint8)
-    fresh = cv2.morphologyEx(free & (1 - looked), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
-    goal = free & (cv2.dilate(unknown, np.ones((3, 3), np.uint8)) | fresh)
+    free, goal = search_goals(occupancy_u8, searched, k, robot=(int(sr), int(sc)))
     cv2.circle(goal, (int(sc), int(sr)), int(skip / coarse.resolution), 0, -1)
 
     dist = np.full((h, w), -1, dtype=np.int32)
