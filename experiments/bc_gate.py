@@ -12,7 +12,7 @@ teacher well enough to drive?
 2. For each channel set, the Q-network of that many input channels and vector inputs
    (``fireugv.agent.networks.QNetwork``) is fitted to the teacher's actions on the maps/train states
    (behaviour cloning: cross-entropy on the Q-values, Adam, ``--steps`` batches of 64).
-3. On the maps/val states it reports (a) agreement: how often its action, among those the forward
+3. On the maps/val states (and, beside them, on the states it was fitted to) it reports (a) agreement: how often its action, among those the forward
    shield allows, is the teacher's; and (b) closed loop: the cloned network drives the same maps/val
    episodes greedily (with the shield) and its navigation and extinguishing success is set beside
    the teacher's.
@@ -278,7 +278,9 @@ def main(argv=None) -> int:
                     jobs = [{"cfg": cfg, "maps": train_maps, "seed": DAGGER_SEED * k + args.seed + i,
                              "episode": i, "weights": weights} for i in range(args.train_episodes)]  # fmt: skip
                     data += list(pool.map(dagger_episode, jobs))
-                net = fit(cfg, *stack(data, channels, vector), args.steps, args.seed)
+                fitted = stack(data, channels, vector)
+                net = fit(cfg, *fitted, args.steps, args.seed)
+                agree_fit = agreement(cfg, net, *fitted)  # against agree: how much is memorised
                 agree = agreement(cfg, net, *stack(val, channels, vector))
                 weights = {key: v.clone() for key, v in net.state_dict().items()}
                 jobs = [{"cfg": cfg, "maps": val_maps, "seed": VAL_SEED + args.seed + i, "episode": i,
@@ -289,7 +291,8 @@ def main(argv=None) -> int:
                 passed = agree >= AGREEMENT and nav >= CLOSED_LOOP * teacher_nav
                 states = int(sum(len(e["action"]) for e in data))
                 rows.append({"set": name, "dagger": k, "channels": list(channels), "vector": list(vector),
-                             "train_states": states, "agreement": agree, "nav": nav, "ext": ext,
+                             "train_states": states, "agreement_fitted": agree_fit,
+                             "agreement": agree, "nav": nav, "ext": ext,
                              "passed": bool(passed), "minutes": (time.perf_counter() - t1) / 60})  # fmt: skip
                 print(f"{name} (DAgger {k}, {states} states): agreement {agree:.1%}, closed loop nav "
                       f"{nav:.0%} ext {ext:.0%} (teacher {teacher_nav:.0%} / {teacher_ext:.0%}): "
@@ -321,18 +324,19 @@ def report(res: dict) -> str:
         f"Gate: agreement >= {AGREEMENT:.0%} and closed-loop navigation >= {CLOSED_LOOP:.0%} of the "
         "teacher's.",
         "",
-        "| channel set | grid channels | vector inputs | DAgger rounds | states fitted | agreement on maps/val states | closed-loop navigation | closed-loop extinguishing | gate |",
-        "|---|---|---|---:|---:|---:|---:|---:|---|",
+        "| channel set | grid channels | vector inputs | DAgger rounds | states fitted | agreement on them | agreement on maps/val states | closed-loop navigation | closed-loop extinguishing | gate |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for r in res["rows"]:
+        fitted = f"{r['agreement_fitted']:.1%}" if "agreement_fitted" in r else "—"
         lines.append(f"| {r['set']} | {', '.join(r['channels'])} | {', '.join(r['vector'])} | "
-                     f"{r['dagger']} | {r['train_states']} | {r['agreement']:.1%} | {r['nav']:.0%} | {r['ext']:.0%} | "
+                     f"{r.get('dagger', 0)} | {r.get('train_states', s['train_states'])} | {fitted} | {r['agreement']:.1%} | {r['nav']:.0%} | {r['ext']:.0%} | "
                      f"{'pass' if r['passed'] else 'fail'} |")  # fmt: skip
     cmd = (f"python experiments/bc_gate.py --train-episodes {s['train_episodes']} --val-episodes "
            f"{s['val_episodes']} --steps {s['steps']} --seed {s['seed']}")  # fmt: skip
-    if s["dagger"]:
+    if s.get("dagger"):
         cmd += f" --dagger {s['dagger']}"
-    if s["max_steps"]:
+    if s.get("max_steps"):
         cmd += f" --max-steps {s['max_steps']}"
     if s["sets"] != list(SETS):
         cmd += " --sets " + " ".join(s["sets"])

@@ -458,7 +458,8 @@ def test_the_bc_gate_runs_end_to_end_on_a_tiny_budget(tmp_path):
     assert [r["train_states"] for r in res["rows"]] == [25, 50, 25, 50]  # a round adds its episodes
     assert res["settings"]["train_states"] == 25 and res["settings"]["val_states"] == 25
     for r in res["rows"]:
-        assert 0.0 <= r["agreement"] <= 1.0 and r["nav"] in (0.0, 1.0) and isinstance(r["passed"], bool)
+        assert 0.0 <= r["agreement"] <= 1.0 and 0.0 <= r["agreement_fitted"] <= 1.0
+        assert r["nav"] in (0.0, 1.0) and isinstance(r["passed"], bool)
     assert res["rows"][3]["channels"][-1] == "trail" and "prev_action" in res["rows"][3]["vector"]
     text = (tmp_path / "README.md").read_text()
     assert "| coarse+search |" in text and "--dagger 1" in text and "--sets paper coarse+search" in text
