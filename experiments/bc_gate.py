@@ -30,12 +30,13 @@ import argparse
 import dataclasses
 import json
 import sys
+import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
+
+from fireugv.executors import Failure, InlinePool, ProcessPool
 
 ROOT = Path(__file__).resolve().parents[1]
 ALL_CHANNELS = ("occupancy", "heat", "coarse_occupancy", "coarse_heat", "coarse_unsearched", "trail")
@@ -64,132 +65,62 @@ def run_config(config: str, channels=(*ALL_CHANNELS, "cost_to_go"), vector=ALL_V
     return dataclasses.replace(cfg, env=env)
 
 
-def _one_thread() -> None:
-    import cv2
-    import torch
-
-    cv2.setNumThreads(1)
-    torch.set_num_threads(1)
-
-
-def teacher_episode(job: dict) -> dict:
-    """One teacher episode: every state's channels and vector inputs, its actions, its outcome."""
+def drive(job: dict) -> dict:
+    """One episode, driven by the teacher or (``job["policy"]``: a policy file) by the cloned
+    network through ``fireugv.agent.policy.DQNPolicy`` (greedy among the actions its shield
+    allows). With ``job["keep"]`` every state is kept with every observation key and labelled with
+    the teacher's action there; under a clone the teacher follows along on the same belief
+    (DAgger, Ross et al. 2011)."""
     import gymnasium as gym
 
     import fireugv  # noqa: F401
     from fireugv.agent.heuristic import make_heuristic
+    from fireugv.agent.policy import DQNPolicy
 
     cfg = job["cfg"]
     env = gym.make("FireUGV-v0", maps=job["maps"], config=cfg.env)
-    u, teacher = env.unwrapped, make_heuristic(cfg.heuristic)
+    u = env.unwrapped
+    clone = DQNPolicy(job["policy"], epsilon=0.0) if job.get("policy") else None
+    teacher = make_heuristic(cfg.heuristic) if job["keep"] or clone is None else None
     names = [s.name for s in u.specs]
     obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
-    teacher.reset()
-    states, actions = {k: [] for k in obs}, []
-    while True:
-        a = teacher.act(obs, u.belief())
-        for k, v in obs.items():
-            states[k].append(v)
-        actions.append(a)
-        obs, _, terminated, truncated, info = env.step(a)
-        if terminated or truncated:
-            break
-    env.close()
-    return {"states": {k: np.stack(v) for k, v in states.items()}, "action": np.array(actions),
-            "nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}  # fmt: skip
-
-
-def clone_episode(job: dict) -> dict:
-    """One closed-loop episode of the cloned network (greedy among the actions its shield allows)."""
-    import gymnasium as gym
-    import torch
-
-    import fireugv  # noqa: F401
-    from fireugv.agent.dqn import obs_to_arrays
-    from fireugv.agent.policy import build_network
-    from fireugv.agent.shield import shield_for
-
-    cfg = job["cfg"]
-    obs_cfg = cfg.env.observation
-    net = build_network(cfg.dqn, obs_cfg, job["weights"], "bc_gate")
-    net.eval()
-    shield = shield_for(cfg.dqn, obs_cfg)
-    env = gym.make("FireUGV-v0", maps=job["maps"], config=cfg.env)
-    names = [s.name for s in env.unwrapped.specs]
-    obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
-    while True:
-        grid, vec = obs_to_arrays(obs, obs_cfg)
-        with torch.no_grad():
-            q = net(torch.from_numpy(grid), torch.from_numpy(vec)).numpy()
-        a = int(np.where(shield.allowed(grid), q, -np.inf).argmax(axis=1)[0])
-        obs, _, terminated, truncated, info = env.step(a)
-        if terminated or truncated:
-            break
-    env.close()
-    return {"nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}
-
-
-class _Inline:
-    """``--workers 1``: the episodes in this process, one after the other."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
-
-    def map(self, fn, jobs):
-        return map(fn, jobs)
-
-
-def pool_of(workers: int):
-    if workers == 1:
-        return _Inline()
-    return ProcessPoolExecutor(workers, mp_context=get_context("spawn"), initializer=_one_thread)
-
-
-def dagger_episode(job: dict) -> dict:
-    """One maps/train episode driven by the cloned network, every state labelled with the action
-    the teacher, following along on the same belief, takes there (DAgger, Ross et al. 2011)."""
-    import gymnasium as gym
-    import torch
-
-    import fireugv  # noqa: F401
-    from fireugv.agent.dqn import obs_to_arrays
-    from fireugv.agent.heuristic import make_heuristic
-    from fireugv.agent.policy import build_network
-    from fireugv.agent.shield import shield_for
-
-    cfg = job["cfg"]
-    obs_cfg = cfg.env.observation
-    net = build_network(cfg.dqn, obs_cfg, job["weights"], "bc_gate")
-    net.eval()
-    shield = shield_for(cfg.dqn, obs_cfg)
-    env = gym.make("FireUGV-v0", maps=job["maps"], config=cfg.env)
-    u, teacher = env.unwrapped, make_heuristic(cfg.heuristic)
-    names = [s.name for s in u.specs]
-    obs, info = env.reset(seed=job["seed"], options={"map": names[job["episode"] % len(names)]})
-    teacher.reset()
+    if teacher is not None:
+        teacher.reset()
     states, labels = {k: [] for k in obs}, []
     while True:
-        labels.append(teacher.act(obs, u.belief()))
-        for k, v in obs.items():
-            states[k].append(v)
-        grid, vec = obs_to_arrays(obs, obs_cfg)
-        with torch.no_grad():
-            q = net(torch.from_numpy(grid), torch.from_numpy(vec)).numpy()
-        a = int(np.where(shield.allowed(grid), q, -np.inf).argmax(axis=1)[0])
-        obs, _, terminated, truncated, info = env.step(a)
+        label = teacher.act(obs, u.belief()) if teacher is not None else None
+        if job["keep"]:
+            labels.append(label)
+            for k, v in obs.items():
+                states[k].append(v)
+        obs, _, terminated, truncated, info = env.step(label if clone is None else clone.act(obs))
         if terminated or truncated:
             break
     env.close()
-    return {"states": {k: np.stack(v) for k, v in states.items()}, "action": np.array(labels),
-            "nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}  # fmt: skip
+    out = {"nav": bool(info["reached_fire"]), "ext": bool(terminated), "map": info["map"]}
+    if job["keep"]:
+        out |= {"states": {k: np.stack(v) for k, v in states.items()}, "action": np.array(labels)}
+    return out
 
 
-def collect(pool, cfg, maps: str, episodes: int, seed0: int) -> list[dict]:
-    jobs = [{"cfg": cfg, "maps": maps, "seed": seed0 + i, "episode": i} for i in range(episodes)]
-    return list(pool.map(teacher_episode, jobs))
+def episodes(pool, cfg, maps: str, seeds: range, keep: bool, policy: str | None = None) -> list[dict]:
+    """``drive`` over the episodes of ``seeds`` (episode i on map i mod n), in seed order; a failed
+    episode stops the gate with its message."""
+    jobs = [{"cfg": cfg, "maps": maps, "seed": seed, "episode": i, "keep": keep, "policy": policy}
+            for i, seed in enumerate(seeds)]  # fmt: skip
+    done = {}
+    for job, value in pool.map(drive, jobs):
+        if isinstance(value, Failure):
+            raise SystemExit(f"bc_gate: episode {job['episode']} on {maps} failed: {value.error}")
+        done[job["episode"]] = value
+    return [done[i] for i in range(len(jobs))]
+
+
+def make_pool(workers: int):
+    """The evaluation's pools: ``workers`` processes, or this one for ``--workers 1``."""
+    from fireugv.evaluate import _one_thread
+
+    return InlinePool() if workers == 1 else ProcessPool(workers, _one_thread)
 
 
 def stack(episodes: list[dict], channels, vector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -220,19 +151,24 @@ def fit(cfg, grid, vec, action, steps: int, seed: int, lr: float = 3e-4):
     return net
 
 
-def agreement(cfg, net, grid, vec, action) -> float:
-    """Share of states where the network's shielded greedy action is the teacher's."""
+def save_policy(net, cfg, path: Path) -> str:
+    """The cloned network as a policy file (``fireugv evaluate --policy`` reads it too)."""
     import torch
 
-    from fireugv.agent.shield import shield_for
+    from fireugv.checkpoint import policy_dict
 
-    shield = shield_for(cfg.dqn, cfg.env.observation)
-    hits = 0
-    with torch.no_grad():
-        for i in range(0, len(action), 512):
-            q = net(torch.from_numpy(grid[i : i + 512]), torch.from_numpy(vec[i : i + 512])).numpy()
-            q = np.where(shield.allowed(grid[i : i + 512]), q, -np.inf)
-            hits += int((q.argmax(axis=1) == action[i : i + 512]).sum())
+    torch.save(policy_dict(net.state_dict(), cfg, 0), path)
+    return str(path)
+
+
+def agreement(policy: str, grid, vec, action) -> float:
+    """Share of states where the policy's greedy action (among those its shield allows) is the
+    teacher's."""
+    from fireugv.agent.policy import DQNPolicy
+
+    pol, hits = DQNPolicy(policy, epsilon=0.0), 0
+    for i in range(0, len(action), 512):
+        hits += int((pol.greedy(grid[i : i + 512], vec[i : i + 512]) == action[i : i + 512]).sum())
     return hits / max(1, len(action))
 
 
@@ -261,9 +197,11 @@ def main(argv=None) -> int:
         ap.error("--max-steps, --dagger: expected 0 or more")
     full = run_config(args.config, max_steps=args.max_steps)
     t0 = time.perf_counter()
-    with pool_of(args.workers) as pool:
-        train = collect(pool, full, train_maps, args.train_episodes, args.seed)
-        val = collect(pool, full, val_maps, args.val_episodes, VAL_SEED + args.seed)
+    pool, tmp = make_pool(args.workers), tempfile.TemporaryDirectory()
+    with tmp:
+        train = episodes(pool, full, train_maps, range(args.seed, args.seed + args.train_episodes), True)
+        val_seeds = range(VAL_SEED + args.seed, VAL_SEED + args.seed + args.val_episodes)
+        val = episodes(pool, full, val_maps, val_seeds, True)
         t_collect = time.perf_counter() - t0
         teacher_nav = float(np.mean([e["nav"] for e in val]))
         teacher_ext = float(np.mean([e["ext"] for e in val]))
@@ -271,21 +209,18 @@ def main(argv=None) -> int:
         for name in args.sets:
             channels, vector = SETS[name]
             cfg = run_config(args.config, channels, vector, args.max_steps)
-            data, weights = list(train), None
+            data, policy = list(train), None
             for k in range(args.dagger + 1):
                 t1 = time.perf_counter()
                 if k:  # the clone drives, the teacher labels, the data grows
-                    jobs = [{"cfg": cfg, "maps": train_maps, "seed": DAGGER_SEED * k + args.seed + i,
-                             "episode": i, "weights": weights} for i in range(args.train_episodes)]  # fmt: skip
-                    data += list(pool.map(dagger_episode, jobs))
+                    seeds = range(DAGGER_SEED * k + args.seed, DAGGER_SEED * k + args.seed + args.train_episodes)
+                    data += episodes(pool, cfg, train_maps, seeds, True, policy)
                 fitted = stack(data, channels, vector)
                 net = fit(cfg, *fitted, args.steps, args.seed)
-                agree_fit = agreement(cfg, net, *fitted)  # against agree: how much is memorised
-                agree = agreement(cfg, net, *stack(val, channels, vector))
-                weights = {key: v.clone() for key, v in net.state_dict().items()}
-                jobs = [{"cfg": cfg, "maps": val_maps, "seed": VAL_SEED + args.seed + i, "episode": i,
-                         "weights": weights} for i in range(args.val_episodes)]  # fmt: skip
-                loop = list(pool.map(clone_episode, jobs))
+                policy = save_policy(net, cfg, Path(tmp.name) / f"{name}_{k}.pt")
+                agree_fit = agreement(policy, *fitted)  # against agree: how much is memorised
+                agree = agreement(policy, *stack(val, channels, vector))
+                loop = episodes(pool, cfg, val_maps, val_seeds, False, policy)
                 nav = float(np.mean([e["nav"] for e in loop]))
                 ext = float(np.mean([e["ext"] for e in loop]))
                 passed = agree >= AGREEMENT and nav >= CLOSED_LOOP * teacher_nav

@@ -69,7 +69,8 @@ def crop(grid: np.ndarray, spec: GridSpec, pose: Pose2, size: int, cell: float, 
 
 
 class CoarseMap:
-    """The map-frame belief pooled to ``coarse_cell`` cells, once per step for every coarse channel.
+    """The map-frame belief pooled to ``coarse_cell`` cells, once per observation for every coarse
+    channel.
 
     ``factor`` fine cells a side make a coarse cell (0.5 m / 0.1 m = 5); a map grid whose side is
     not a multiple of it is padded with unknown, cold, unsearched cells."""
@@ -85,13 +86,12 @@ class CoarseMap:
         self.spec = GridSpec(fine.origin_x, fine.origin_y, fine.resolution * k,
                              -(-fine.width // k), -(-fine.height // k))  # fmt: skip
         self.fine = fine
-        self._step: int | None = None
         self._cache: dict[str, np.ndarray] = {}
 
-    def at(self, belief: Belief, step: int) -> CoarseMap:
-        """This step's pooled grids (recomputed once a step, on first use)."""
-        if step != self._step:
-            self._step, self._cache, self._belief = step, {}, belief
+    def at(self, belief: Belief) -> CoarseMap:
+        """The pooled grids of ``belief``, each computed on first use and shared by the channels
+        that draw from it (one ``at`` per observation)."""
+        self._cache, self._belief = {}, belief
         return self
 
     def _fine(self, a: np.ndarray, fill) -> np.ndarray:
@@ -233,7 +233,7 @@ class CoarseChannels:
             return {}
         if self.map is None or self.map.fine != belief.spec:
             self.map = CoarseMap(self.cfg, belief.spec)
-        m = self.map.at(belief, step)
+        m = self.map.at(belief)
         if self.trail is not None:
             self.trail.visit(m, belief.pose, step)
         out = {}

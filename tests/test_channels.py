@@ -177,3 +177,13 @@ def test_observation_modules_never_import_the_simulator():
         mods = {n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
         mods |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert not any(m.split(".")[0] in ("sim", "oracle", "env", "pybullet") for m in mods), mods
+
+
+def test_a_new_belief_at_the_same_step_is_drawn_afresh():
+    """Two resets in a row both draw at step 0: the second episode's map, not the first's."""
+    ch = CoarseChannels(cfg())
+    first = ch.draw(belief(), 0)["coarse_occupancy"]
+    occ = np.zeros(FINE.shape, np.uint8)
+    occ[:, 120] = 255
+    second = ch.draw(belief(occupancy=occ), 0)["coarse_occupancy"]
+    assert first[pixel_of(4.25, 0.0)] == 0 and second[pixel_of(4.25, 0.0)] == 255
