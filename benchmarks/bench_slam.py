@@ -1,13 +1,23 @@
 """SLAM against ground truth: trajectory error, map agreement and time per scan, on one core.
 
-    python benchmarks/bench_slam.py [--maps maps/test] [--steps 500] [--seed 0]
+    python benchmarks/bench_slam.py [--part short|loops|all] [--maps maps/test] [--steps 500]
+                                    [--loop-maps A.yaml B.yaml] [--laps 3] [--noise 4]
                                     [--json results/bench_slam.json] [--md results/bench_slam.md]
 
-A scripted LiDAR-only drive (``fireugv.demo.ScriptedDriver``, doors and carts moving as each map
-says) in every map; on the same scans and wheel-odometry readings, each pose estimator (kiss-icp, wheel
-odometry alone, and the ground-truth pose: the labelled oracle) feeds its own occupancy grid. ATE is
-the RMSE of position in the start-anchored frame (the start is the only alignment); RPE is per step;
-the grid is compared with ``World.true_occupancy()`` at the last step (``fireugv.mapping.metrics``).
+``short``: a scripted LiDAR-only drive (``fireugv.demo.ScriptedDriver``, doors and carts moving as
+each map says) in every map; on the same scans and wheel-odometry readings, each pose estimator
+(kiss-icp, kiss-icp with the loop-closing pose graph, wheel odometry alone, and the ground-truth
+pose: the labelled oracle) feeds its own occupancy grid (drawn again from the corrected poses when
+a loop closes). ATE is the RMSE of position in the start-anchored frame (the start is the only
+alignment) over the poses as the estimator gave them, scan by scan; RPE is per step; the grid is
+compared with ``World.true_occupancy()`` at the last step (``fireugv.mapping.metrics``).
+
+``loops``: laps of the bare loop corridors in ``maps/examples`` (``mapgen.loop_building``), the
+wheels ``--noise`` times noisier than the simulator's, fires removed. Per estimator: the ATE of the
+final (corrected) trajectory and of the poses as given online, and the relation error (Kümmerle et
+al. 2009: mean and std of the translational and rotational error of the relative motion between
+two scans) over short relations (5-10 s apart) and long ones (at least 0.9 of a lap apart): loop
+closure must cut the long ones.
 """
 
 from __future__ import annotations
@@ -27,17 +37,27 @@ import yaml
 import fireugv
 from fireugv.config import MappingConfig, SimConfig, override
 from fireugv.demo import ScriptedDriver
-from fireugv.geometry import wrap_angle
-from fireugv.mapping.metrics import ate_rmse, map_agreement, rpe_rmse, true_occupancy_on
+from fireugv.geometry import Pose2, wrap_angle
+from fireugv.mapping.estimators import ESTIMATORS
+from fireugv.mapping.metrics import (
+    ate_rmse,
+    map_agreement,
+    relation_error,
+    relation_pairs,
+    rpe_rmse,
+    true_occupancy_on,
+)
 from fireugv.mapping.occupancy import OccupancyGrid
-from fireugv.mapping.odometry import ESTIMATORS
 from fireugv.runmeta import git_commit
 from fireugv.sim.mapfile import load_map
+from fireugv.sim.mapgen import loop_waypoints
 from fireugv.sim.sensors import Lidar2D, WheelOdometry
 from fireugv.sim.world import World
+from fireugv.types import Action
 
 ROOT = Path(__file__).resolve().parents[1]
-MODES = ("kiss_icp", "wheel_odometry", "ground_truth")
+MODES = ("kiss_icp", "pose_graph", "wheel_odometry", "ground_truth")
+LOOP_MODES = ("pose_graph", "kiss_icp", "wheel_odometry")
 
 
 def drive(spec, sim: SimConfig, cfg: MappingConfig, steps: int, seed: int, modes=MODES) -> dict:
@@ -60,9 +80,13 @@ def drive(spec, sim: SimConfig, cfg: MappingConfig, steps: int, seed: int, modes
         path_true.append(start.between(pose_true).as_array())
         for m in modes:
             t0 = time.perf_counter()
+            revision = estimators[m].revision
             pose = estimators[m].update(scan, reading, pose_true)
             t1 = time.perf_counter()
-            grids[m].update(scan, pose)
+            if estimators[m].revision != revision:  # a loop closed: the grid is drawn again
+                grids[m].rebuild(estimators[m].scan_poses())
+            else:
+                grids[m].update(scan, pose)
             t2 = time.perf_counter()
             secs[m][0] += t1 - t0
             secs[m][1] += t2 - t1
@@ -94,6 +118,101 @@ def drive(spec, sim: SimConfig, cfg: MappingConfig, steps: int, seed: int, modes
         }  # fmt: skip
     world.close()
     return {"distance_m": travelled, "collisions": int(collisions), "modes": rows}
+
+
+class LapDriver:
+    """Drives laps of a loop's centre line on the true pose (a benchmark's script, never an
+    estimator's input): pure pursuit of a point ``lookahead`` [m] ahead on the line, turning
+    while the heading is off by more than half a turn step."""
+
+    def __init__(self, corners: np.ndarray, lookahead: float = 1.5, spacing: float = 0.25,
+                 aim: float = 0.16):  # fmt: skip
+        legs = [np.linspace(a, b, max(2, int(np.hypot(*(b - a)) / spacing)), endpoint=False)
+                for a, b in zip(corners, np.roll(corners, -1, axis=0))]  # fmt: skip
+        self.line = np.concatenate(legs)
+        self.ahead = max(1, int(round(lookahead / spacing)))
+        self.aim = aim
+        self.passed = 0  # line points passed since the start
+
+    @property
+    def laps(self) -> float:
+        return self.passed / len(self.line)
+
+    def act(self, pose) -> int:
+        n = len(self.line)
+        near = self.passed + np.arange(-2, 2 * self.ahead)
+        d = np.hypot(*(self.line[near % n] - (pose.x, pose.y)).T)
+        self.passed = max(self.passed, int(near[np.argmin(d)]))
+        goal = self.line[(self.passed + self.ahead) % n]
+        err = wrap_angle(math.atan2(goal[1] - pose.y, goal[0] - pose.x) - pose.yaw)
+        if abs(err) > self.aim:
+            return int(Action.TURN_LEFT if err > 0 else Action.TURN_RIGHT)
+        return int(Action.FORWARD)
+
+
+def lap_drive(map_path, laps: float, noise: float, cfg: MappingConfig, seed: int = 0,
+              modes=LOOP_MODES) -> dict:  # fmt: skip
+    """``laps`` laps of a ``loop_building`` map (its size in its name) with wheel noise ``noise``
+    times the simulator's; each estimator's ATE and its error over short and long relations."""
+    spec = load_map(map_path)
+    width, height = (float(v) for v in spec.name.split("_")[-1].split("x"))
+    corners = loop_waypoints(width, height)
+    base = SimConfig()
+    o = base.odometry
+    sim = dataclasses.replace(base, odometry=dataclasses.replace(
+        o, trans_noise=o.trans_noise * noise, rot_noise=o.rot_noise * noise,
+        rot_per_trans_noise=o.rot_per_trans_noise * noise, scale_bias_std=o.scale_bias_std * noise))  # fmt: skip
+    world = World(spec, sim)
+    lidar, wheels = Lidar2D(sim.lidar), WheelOdometry(sim.odometry)
+    world.reset(seed=seed)
+    world.set_fires(np.zeros((0, 2)), np.zeros(0), np.zeros(0))  # a bare building: nothing burns
+    start = Pose2(float(corners[0, 0]), float(corners[0, 1]), 0.0)
+    world.place_robot(start)
+    lidar.reset(world)
+    wheels.reset(world)
+    driver = LapDriver(corners)
+    estimators = {m: ESTIMATORS[m](cfg) for m in modes}
+    secs = dict.fromkeys(modes, 0.0)
+    path_true, path = [], {m: [] for m in modes}
+    scan, reading = lidar.read(world), wheels.read(world)
+    for _ in range(int(laps * len(driver.line) * 4)):  # a lap takes ~1.3 steps a line point
+        if driver.laps >= laps:
+            break
+        pose_true = world.robot.pose
+        path_true.append(start.between(pose_true).as_array())
+        for m in modes:
+            t0 = time.perf_counter()
+            path[m].append(estimators[m].update(scan, reading, pose_true).as_array())
+            secs[m] += time.perf_counter() - t0
+        world.step(driver.act(pose_true))
+        scan, reading = lidar.read(world), wheels.read(world)
+    world.close()
+    true_path = np.array(path_true)
+    dt = sim.physics.control_dt
+    stamps = np.arange(len(true_path)) * dt
+    lap_s = len(true_path) * dt / laps
+    spans = {"short": relation_pairs(stamps, 5.0, 10.0, every=10),
+             "long": relation_pairs(stamps, 0.9 * lap_s, every=10)}  # fmt: skip
+    rows = {}
+    for m in modes:
+        est = estimators[m]
+        traj = est.trajectory() if hasattr(est, "trajectory") else np.array(path[m])
+        row = {"label": est.label, "ate_m": ate_rmse(traj, true_path),
+               "online_ate_m": ate_rmse(np.array(path[m]), true_path),
+               "ms_per_scan": 1e3 * secs[m] / len(true_path)}  # fmt: skip
+        for name, pairs in spans.items():
+            rel = np.array(
+                [Pose2(*true_path[i]).between(Pose2(*true_path[j])).as_array() for i, j in pairs]
+            )
+            err = relation_error(stamps, traj, stamps[pairs], rel)
+            row.update({f"{name}_{k}": v for k, v in err.items()})
+        for k in ("loops_found", "loops_accepted", "loops_rejected", "loops_gated", "optimize_ms"):
+            if hasattr(est, k):
+                row[k] = getattr(est, k)
+        rows[m] = row
+    travelled = float(np.sum(np.hypot(*np.diff(true_path[:, :2], axis=0).T)))
+    return {"map": spec.name, "laps": laps, "noise": noise, "scans": len(true_path),
+            "distance_m": travelled, "modes": rows}  # fmt: skip
 
 
 def run(
@@ -131,6 +250,60 @@ def run(
     }  # fmt: skip
 
 
+LOOP_MAPS = (ROOT / "maps" / "examples" / "ros_loop_20x14.yaml",
+             ROOT / "maps" / "examples" / "ros_loop_50x30.yaml")  # fmt: skip
+
+
+def run_loops(maps=LOOP_MAPS, laps: float = 3, noise: float = 4.0, seed: int = 0, pin: bool = True,
+              mapping: dict | None = None, modes: tuple = LOOP_MODES) -> dict:  # fmt: skip
+    """``lap_drive`` on each of ``maps``; the grid size follows the largest map."""
+    if pin and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    cfg = override(MappingConfig(size=128.0), mapping or {}, "mapping")
+    per_map = {}
+    for path in maps:
+        row = lap_drive(path, laps, noise, cfg, seed, modes)
+        per_map[row["map"]] = row
+    return {"part": "loops", "laps": laps, "noise": noise, "seed": seed,
+            "cores": 1 if pin else os.cpu_count(), "fireugv": fireugv.__version__,
+            "commit": git_commit(), "mapping": dataclasses.asdict(cfg), "per_map": per_map}  # fmt: skip
+
+
+def table_loops(result: dict) -> str:
+    lines = [
+        f"laps of the bare loop corridors in maps/examples, {result['laps']:g} laps, wheel noise "
+        f"{result['noise']:g}x the simulator's (seed {result['seed']}, {result['cores']} core)",
+        "",
+        "| map | pose | scans | distance m | ATE m (final) | ATE m (online) | short relations m "
+        "| short deg | long relations m | long deg | loops verified / accepted / rejected "
+        "| ms per scan |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for name, r in result["per_map"].items():
+        for m in r["modes"].values():
+            loops = (f"{m['loops_found']} / {m['loops_accepted']} / {m['loops_rejected']}"
+                     if "loops_found" in m else "-")  # fmt: skip
+            lines.append(
+                f"| {name} | {m['label']} | {r['scans']} | {r['distance_m']:.0f} | {m['ate_m']:.3f} | "
+                f"{m['online_ate_m']:.3f} | {m['short_trans_mean_m']:.3f} ± {m['short_trans_std_m']:.3f} | "
+                f"{m['short_rot_mean_deg']:.2f} ± {m['short_rot_std_deg']:.2f} | "
+                f"{m['long_trans_mean_m']:.3f} ± {m['long_trans_std_m']:.3f} | "
+                f"{m['long_rot_mean_deg']:.2f} ± {m['long_rot_std_deg']:.2f} | {loops} | "
+                f"{m['ms_per_scan']:.2f} |"
+            )
+    lines.append("")
+    for name, r in result["per_map"].items():
+        rows = r["modes"]
+        if "pose_graph" in rows and "kiss_icp" in rows:
+            cut = rows["kiss_icp"]["long_trans_mean_m"] / max(
+                rows["pose_graph"]["long_trans_mean_m"], 1e-9
+            )
+            lines.append(f"- {name}: loop closure cuts the long-relation error {cut:.1f}x "
+                         f"(kiss-icp alone {rows['kiss_icp']['long_trans_mean_m']:.3f} m, with the "
+                         f"pose graph {rows['pose_graph']['long_trans_mean_m']:.3f} m)")  # fmt: skip
+    return "\n".join(lines)
+
+
 def _relative(path) -> str:
     path = Path(path).resolve()
     return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
@@ -165,23 +338,43 @@ def table(result: dict) -> str:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--part", choices=["short", "loops", "all"], default="all")
     ap.add_argument(
-        "--maps", default=str(ROOT / "maps" / "test"), help="folder of maps or one map YAML"
+        "--maps", default=str(ROOT / "maps" / "test"), help="short: folder of maps or one map YAML"
     )
-    ap.add_argument("--steps", type=int, default=500)
+    ap.add_argument("--steps", type=int, default=500, help="short: steps per drive")
+    ap.add_argument("--loop-maps", nargs="+", type=Path, default=list(LOOP_MAPS),
+                    help="loops: loop_building maps (their size in their name)")  # fmt: skip
+    ap.add_argument("--laps", type=float, default=3, help="loops: laps per map")
+    ap.add_argument("--noise", type=float, default=4.0,
+                    help="loops: wheel-odometry noise, times the simulator's")  # fmt: skip
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path, help="also write the numbers here")
     ap.add_argument("--md", type=Path, help="also write the table here")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                    help="override a MappingConfig field, e.g. --set voxel_size=0.3 (repeatable)")  # fmt: skip
+                    help="override a MappingConfig field, e.g. --set voxel_size=0.3 or "
+                         "--set graph.min_fitness=0.8 (repeatable)")  # fmt: skip
     ap.add_argument("--all-cores", action="store_true", help="do not pin the process to one core")
     args = ap.parse_args(argv)
-    mapping = {}
+    mapping: dict = {}
     for item in args.set:
         key, _, value = item.partition("=")
-        mapping[key] = yaml.safe_load(value)
-    result = run(args.maps, args.steps, args.seed, pin=not args.all_cores, mapping=mapping)
-    text = table(result)
+        *parents, leaf = key.split(".")
+        node = mapping
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = yaml.safe_load(value)
+    result, texts = {}, []
+    if args.part in ("short", "all"):
+        result["short"] = run(
+            args.maps, args.steps, args.seed, pin=not args.all_cores, mapping=mapping
+        )
+        texts.append(table(result["short"]))
+    if args.part in ("loops", "all"):
+        result["loops"] = run_loops(args.loop_maps, args.laps, args.noise, args.seed,
+                                    pin=not args.all_cores, mapping=mapping)  # fmt: skip
+        texts.append(table_loops(result["loops"]))
+    text = "\n\n".join(texts)
     print(text)
     for path, body in ((args.json, json.dumps(result, indent=2)), (args.md, text + "\n")):
         if path:

@@ -21,6 +21,7 @@ EPILOG = """examples:
   fireugv demo                                  scripted drive on a shipped test map, table + PNGs
   fireugv train --out runs/main_s0 --seed 0     train configs/main.yaml (run from the repository root)
   fireugv evaluate --policy runs/main_s0/best.pt --vs astar --maps maps/test --episodes 50
+  fireugv slam out/drive.clf --out out/slam    map a 2D laser log: trajectory, ROS map, PNG, Rerun
   fireugv maps check maps/train/*.yaml          validate maps (exit 1 and say why if any is bad)
   fireugv maps show maps/test/ring_a.yaml --out ring.png
   fireugv maps generate --kind rooms --seed 7 --out my_rooms.yaml
@@ -175,15 +176,91 @@ def cmd_demo(args) -> int:
         raise FireUGVError("--map: no shipped test maps next to this package (an installed package "
                            "has no maps/): pass --map FILE.yaml")  # fmt: skip
     out_folder(args.out)
+    if args.carmen is not None and Path(args.carmen).suffix == ".relations":
+        raise FireUGVError(f"--carmen {args.carmen}: expected a log path other than the "
+                           "relations file's (.relations, written beside it)")  # fmt: skip
     with tqdm(total=args.steps, desc="scripted drive", unit="step") as bar:
         s = run(args.map or shipped[0], steps=args.steps, seed=args.seed, out=args.out,
-                progress=bar)  # fmt: skip
+                progress=bar, carmen=args.carmen)  # fmt: skip
+    files = [*s.get("pngs", []), *(s[k] for k in ("carmen", "relations") if k in s)]
+    row = {k: v for k, v in s.items() if k not in ("pngs", "carmen", "relations")}
     print()
-    print("| " + " | ".join(k for k in s if k != "pngs") + " |")
-    print("|" + "---|" * (len(s) - ("pngs" in s)))
-    print("| " + " | ".join(str(v) for k, v in s.items() if k != "pngs") + " |")
-    for png in s.get("pngs", []):
-        print(f"wrote {png}")
+    print("| " + " | ".join(row) + " |")
+    print("|" + "---|" * len(row))
+    print("| " + " | ".join(str(v) for v in row.values()) + " |")
+    for path in files:
+        print(f"wrote {path}")
+    return 0
+
+
+def _set_values(items: list[str], flag: str = "--set") -> dict:
+    """``FIELD=VALUE`` overrides (dotted fields nest: ``graph.min_fitness=0.8``) as a dict."""
+    import yaml
+
+    values: dict = {}
+    for item in items:
+        key, eq, value = item.partition("=")
+        if not eq or not key:
+            raise FireUGVError(f"{flag} {item!r}: expected FIELD=VALUE")
+        *parents, leaf = key.split(".")
+        node = values
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = yaml.safe_load(value)
+    return values
+
+
+def cmd_slam(args) -> int:
+    import yaml
+    from tqdm import tqdm
+
+    from .config import MappingConfig, override
+    from .mapping.logs import read_log, relative_pose
+    from .mapping.metrics import ate_rmse, read_relations, relation_error
+    from .mapping.noise import fit_wheel_noise, prior_of, robot_profile
+    from .slam import run_log, summary_table, within, write_outputs
+
+    carmen = args.format == "carmen" or (args.format == "auto" and Path(args.log).suffix.lower() != ".csv")
+    kw = {"fov_deg": args.fov_deg, "max_range": args.flaser_max_range} if carmen else {}
+    log = read_log(args.log, args.format, **kw)
+    out_folder(args.out)
+    sensor_range = max(s.max_range for s in log.scans)
+    cfg = MappingConfig(pose=args.pose, cell=args.cell, max_range=min(sensor_range, args.max_range))
+    robot = None
+    if args.robot:
+        path = Path(args.robot)
+        if not path.is_file():
+            raise FireUGVError(f"--robot {path}: file not found")
+        robot = yaml.safe_load(path.read_text()) or {}
+        if not isinstance(robot, dict):
+            raise FireUGVError(f"--robot {path}: expected a mapping with a `mapping:` section")
+    cfg = override(robot_profile(cfg, robot), _set_values(args.set), "--set")
+    if args.fit_noise:
+        fit = fit_wheel_noise(((within(s, cfg.max_range), o) for _, s, o in log.readings()), cfg)
+        body = {"mapping": fit["mapping"]}
+        note = (f"# wheel-odometry prior fitted by `fireugv slam --fit-noise` from {args.log}\n"
+                f"# well-fixed steps used: {fit['steps']}; left at the generic profile: "
+                f"{fit['unfitted'] or 'none'}\n")  # fmt: skip
+        Path(args.fit_noise).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.fit_noise).write_text(note + yaml.safe_dump(body, sort_keys=False))
+        print(f"wrote {args.fit_noise}: {fit['mapping']}")
+        cfg = override(cfg, fit["mapping"], "fitted")
+    with tqdm(total=len(log), desc=f"slam ({cfg.pose})", unit="scan") as bar:
+        result = run_log(log, cfg, bar)
+    summary = {"log": str(args.log), **result.stats, "prior": prior_of(cfg)}
+    if args.relations:
+        rel_stamps, rel = read_relations(args.relations)
+        try:
+            summary["relations"] = relation_error(result.stamps, result.trajectory, rel_stamps, rel)
+        except ValueError as e:  # no relation's stamps in the log: a relations file for another log
+            raise FireUGVError(f"--relations {args.relations}: {e}") from e
+    if log.truth is not None:
+        summary["ate_m"] = ate_rmse(result.trajectory, relative_pose(log.truth[:1], log.truth))
+    files = write_outputs(result, log, args.out, summary, args.record_every)
+    print()
+    print(summary_table(summary))
+    for path in files.values():
+        print(f"wrote {path}")
     return 0
 
 
@@ -352,7 +429,45 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=positive_int, default=300)
     p.add_argument("--seed", type=nonnegative_int, default=0)
     p.add_argument("--out", default="out/demo", help="folder for trajectory.png and frames.png")
+    p.add_argument("--carmen", metavar="FILE",
+                   help="also log the drive's scans, wheel odometry and true poses to this CARMEN "
+                   "log, and its true relative motions to FILE with the suffix .relations")  # fmt: skip
     p.set_defaults(fn=cmd_demo)
+
+    p = command(sub, "slam", "fireugv demo --steps 400 --carmen out/drive.clf && fireugv slam "
+                "out/drive.clf --relations out/drive.relations --out out/slam",
+                help="map a 2D laser log (CARMEN or CSV): trajectory, ROS map, PNG, Rerun, summary",
+                description="Run a 2D laser log through the SLAM estimator (kiss-icp odometry with "
+                "a loop-closing pose graph by default) and write trajectory.tum (a pose per scan, "
+                "the scan's timestamp), map.yaml + map.pgm (a ROS map_server map that `fireugv maps "
+                "check` accepts and FireUGV-v0 loads), trajectory.png, slam.rrd and summary.json/.md "
+                "into --out. The wheel-odometry prior is a generic robot's unless --robot gives "
+                "one; --fit-noise fits it from the log and writes it as a robot file.")  # fmt: skip
+    p.add_argument("log", help="the log: CARMEN (FLASER / ROBOTLASER1 / ODOM lines) or CSV")
+    p.add_argument("--format", choices=["auto", "carmen", "csv"], default="auto",
+                   help="auto: .csv is CSV, anything else CARMEN")  # fmt: skip
+    p.add_argument("--out", default="out/slam", help="folder for the outputs")
+    p.add_argument("--pose", choices=["pose_graph", "kiss_icp", "wheel_odometry"],
+                   default="pose_graph", help="the estimator (mapping.pose)")  # fmt: skip
+    p.add_argument("--robot", metavar="FILE.yaml",
+                   help="the robot's `mapping:` fields (its wheel-odometry prior_*), e.g. one "
+                   "written by --fit-noise")  # fmt: skip
+    p.add_argument("--fit-noise", metavar="FILE.yaml",
+                   help="fit the wheel-odometry prior from this log, write it here, and use it")
+    p.add_argument("--relations", metavar="FILE",
+                   help="a relations file (t1 t2 x y z roll pitch yaw): relation error in the summary")
+    p.add_argument("--cell", type=positive_float, default=0.1, help="[m] map cell")
+    p.add_argument("--max-range", type=positive_float, default=30.0,
+                   help="[m] returns farther than this are not used (the sensor's range if shorter)")
+    p.add_argument("--fov-deg", type=positive_float, default=180.0,
+                   help="[deg] FLASER field of view (CARMEN logs do not say it)")
+    p.add_argument("--flaser-max-range", type=positive_float, default=None,
+                   help="[m] FLASER readings at or beyond this are no return (default 81)")
+    p.add_argument("--record-every", type=positive_int, default=10,
+                   help="the Rerun recording shows every this many scans")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a MappingConfig field, e.g. --set graph.min_fitness=0.8")
+    p.set_defaults(fn=cmd_slam)
 
     p = command(sub, "evaluate", "fireugv evaluate --policy runs/main_s0/best.pt --vs astar "
                 "--maps maps/test --episodes 50 --out out/eval",

@@ -219,12 +219,61 @@ class OdometryConfig:
 
 
 @dataclass(frozen=True)
+class PoseGraphConfig:
+    """The pose-graph back-end (``mapping.pose: pose_graph``, ``fireugv.mapping.posegraph``):
+    keyframes, loop-closure search and verification, and the odometry edges' noise."""
+
+    keyframe_dist: float = 0.5
+    """[m] a new keyframe after this much travel since the last one"""
+    keyframe_yaw: float = 0.35
+    """[rad] or after this much turning"""
+    cloud_voxel: float = 0.05
+    """[m] a keyframe's cloud keeps one point per cell of this size"""
+    submap_keyframes: int = 2
+    """[-] a loop candidate's cloud is its keyframe's and this many neighbours' on either side"""
+    min_travel: float = 8.0
+    """[m] a loop joins keyframes at least this far apart along the path driven"""
+    search_radius: float = 2.0
+    """[m] keyframes this close to the current estimate are loop candidates ..."""
+    search_per_m: float = 0.05
+    """[-] ... the radius growing by this much per metre driven since the candidate (drift)"""
+    context_range: float = 8.0
+    """[m] the Scan Context descriptor covers the returns this close to the keyframe"""
+    context_candidates: int = 3
+    """[-] the best Scan Context matches anywhere on the path are candidates too"""
+    min_similarity: float = 0.6
+    """[-] a Scan Context match below this similarity is no candidate"""
+    min_fitness: float = 0.7
+    """[-] ICP verification: least share of inliers, both ways (``loops.icp_2d``)"""
+    max_rmse: float = 0.05
+    """[m] ICP verification: largest point-to-line RMS error of the inliers"""
+    inlier_m: float = 0.1
+    """[m] a point within this of the other cloud's surface is an inlier"""
+    cooldown: int = 5
+    """[keyframes] after an accepted loop, the next search waits this many keyframes"""
+    robust_kernel: float = 1.0
+    """[sigmas] Cauchy kernel scale on loop edges: a wrong loop that passed verification pulls
+    weakly"""
+    loop_min_std: tuple[float, float, float] = (0.02, 0.02, 0.01)
+    """[m, m, rad] least std of a loop edge (ICP's point-to-line covariance is optimistic)"""
+    odom_trans_std: float = 0.02
+    """[-] odometry edge: translation std relative to the distance between the keyframes (the
+    front-end's drift rate, not the wheels')"""
+    odom_rot_std: float = 0.02
+    """[-] odometry edge: heading std relative to the angle turned"""
+    odom_rot_per_m: float = 0.005
+    """[rad/m] odometry edge: heading std per metre"""
+    odom_min_std: float = 0.005
+    """[m or rad] odometry edge: least std of each component"""
+
+
+@dataclass(frozen=True)
 class MappingConfig:
     """SLAM: kiss-icp scan-to-map odometry and the log-odds occupancy grid (``fireugv.mapping``)."""
 
     pose: str = "kiss_icp"
-    """``kiss_icp`` (estimated), ``ground_truth`` (the labelled oracle ablation) or ``wheel_odometry``
-    (the drifting baseline)"""
+    """``kiss_icp`` (estimated), ``pose_graph`` (kiss-icp with keyframes and loop closure),
+    ``ground_truth`` (the labelled oracle ablation) or ``wheel_odometry`` (the drifting baseline)"""
     cell: float = 0.1
     """[m] occupancy / heat grid cell"""
     size: float = 64.0
@@ -275,6 +324,8 @@ class MappingConfig:
     """[-] clamp: a free cell turns occupied again after a few hits"""
     l_max: float = 2.0
     """[-] clamp: a ghost (cart gone) clears after l_max / -l_free = 5 see-through scans"""
+    graph: PoseGraphConfig = field(default_factory=PoseGraphConfig)
+    """the pose-graph back-end's settings (used by ``pose: pose_graph``)"""
 
 
 @dataclass(frozen=True)

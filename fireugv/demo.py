@@ -3,6 +3,10 @@
 A reactive driver that uses only raw sensors: it wanders with LiDAR obstacle avoidance, turns toward
 the hottest thermal pixel over a threshold, drives up to it and sprays when the LiDAR says it is
 within reach. It exercises the whole simulated building and every sensor in one episode.
+
+With a CARMEN log path the drive is also logged as a SLAM data set would be: per scan, the scan, the
+integrated wheel odometry read at the same instant and the true pose (start-anchored), and beside it
+a relations file of the true motions (``fireugv.mapping.logs``, ``fireugv.mapping.metrics``).
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .config import SimConfig
+from .geometry import Pose2
 from .sim.mapfile import load_map
 from .sim.sensors import Lidar2D, LidarScan, RgbdCamera, ThermalCamera, ThermalFrame, WheelOdometry
 from .sim.world import World
@@ -24,6 +29,8 @@ AIM_TOL = math.radians(12)  # [rad] the driver sprays or drives on when the heat
 SPRAY_AT = 1.3  # [m] LiDAR range at which the driver sprays
 BLOCKED_AT = 0.6  # [m] the driver turns away from anything this close in its swept path
 ROBOT_HALF_WIDTH = 0.25  # [m]
+RELATION_MIN_DT = 2.0  # [s] span of the relations written beside a drive's CARMEN log
+RELATION_EVERY = 5  # [scans] a relation starts at every this many scans
 
 
 @dataclass
@@ -70,14 +77,34 @@ class ScriptedDriver:
         return int(Action.FORWARD)
 
 
+def write_drive_log(path: str | Path, stamps, scans, odometry, truth) -> dict:
+    """Write a drive's CARMEN log at ``path`` (``write_carmen``) and, beside it with the suffix
+    ``.relations``, the true motions over ``RELATION_MIN_DT`` from every ``RELATION_EVERY``-th scan
+    (``relation_pairs`` on ``truth``). Returns their paths as ``{"carmen", "relations"}``."""
+    from .mapping.logs import write_carmen
+    from .mapping.metrics import relation_pairs, write_relations
+
+    path = Path(path)
+    relations = path.with_suffix(".relations")
+    if relations == path:
+        raise ValueError(f"{path}: a CARMEN log cannot have the relations file's suffix")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_carmen(path, stamps, scans, odometry, truth)
+    pairs = relation_pairs(stamps, RELATION_MIN_DT, every=RELATION_EVERY)
+    write_relations(relations, stamps, truth, pairs)
+    return {"carmen": str(path), "relations": str(relations)}
+
+
 def run(
     map_path: str | Path,
     steps: int = 300,
     seed: int = 0,
     out: str | Path | None = None,
     progress=None,
+    carmen: str | Path | None = None,
 ) -> dict:
-    """Drive one episode; return its summary (and write PNGs into ``out`` when given)."""
+    """Drive one episode; return its summary (and write PNGs into ``out``, and the drive's CARMEN
+    log and relations file at ``carmen`` (``write_drive_log``), when given)."""
     cfg = SimConfig()
     spec = load_map(map_path, cfg.robot.radius)
     world = World(spec, cfg)
@@ -91,12 +118,20 @@ def run(
     path_true, path_odom = [start.as_array()[:2]], [start.as_array()[:2]]
     collisions = extinguished = sprays = 0
     frame = shown = None  # the picture kept is the hottest view of the episode
+    dt = cfg.physics.control_dt
+    odom_pose = Pose2()  # the integrated wheel odometry at reset
+    logged = {"stamps": [], "scans": [], "odometry": [], "truth": []}  # per scan, at its instant
     for _ in range(steps):
         scan, heat = lidar.read(world), thermal.read(world)
+        logged["stamps"].append(world.step_count * dt)
+        logged["scans"].append(scan)
+        logged["odometry"].append(odom_pose.as_array())
+        logged["truth"].append(start.between(world.robot.pose).as_array())
         if shown is None or heat.temperature_c.max() > shown.temperature_c.max() + 1.0:
             frame, shown = camera.read(world), heat
         truth = world.step(driver.act(scan, heat))
         reading = odom.read(world)
+        odom_pose = reading.pose
         collisions += truth.collided
         extinguished += truth.extinguished
         sprays += truth.spraying
@@ -114,6 +149,8 @@ def run(
         "water_used_l": round(truth.water_used, 2), "distance_m": round(travelled, 2),
         "odometry_drift_m": round(drift, 3),
     }  # fmt: skip
+    if carmen is not None:
+        summary.update(write_drive_log(carmen, **logged))
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)

@@ -40,8 +40,8 @@ from gymnasium import spaces
 
 from .config import VECTOR_SIZES, EnvConfig
 from .geodesic import GeodesicDistance
+from .mapping.estimators import make_pose_estimator
 from .mapping.occupancy import OccupancyGrid
-from .mapping.odometry import make_pose_estimator
 from .observation import ObservationBuilder
 from .perception.detector import make_detector
 from .perception.heat_grid import HeatGrid
@@ -178,8 +178,12 @@ class FireUGVEnv(gym.Env):
         w, truth = self.world, self.truth
         scan, odom = self.lidar.read(w), self.wheel.read(w)
         self.last_scan = scan
+        revision = self.pose_est.revision
         self.pose_estimate = self.pose_est.update(scan, odom, truth.robot_pose)
-        self.occupancy.update(scan, self.pose_estimate)
+        if self.pose_est.revision != revision:  # a loop closed: past scans moved
+            self.occupancy.rebuild(self.pose_est.scan_poses())
+        else:
+            self.occupancy.update(scan, self.pose_estimate)
         self._searched_now = 0  # heat-grid cells looked at for the first time this step
         if self.detector.sees and truth.step % self.cfg.camera_period == 0:
             rgb = self.camera.read(w)

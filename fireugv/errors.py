@@ -23,3 +23,18 @@ class MapError(FireUGVError, ValueError):
 
 class ConfigError(FireUGVError, ValueError):
     """A configuration file or override is malformed."""
+
+
+class LogFormatError(FireUGVError, ValueError):
+    """A sensor log or trajectory file is malformed.
+
+    The message reads ``<file>:<line number>: <MESSAGE TYPE>: expected ..., got ...`` (the line
+    number 1-based), or ``<file>: <message>`` for what is wrong with the file as a whole.
+    """
+
+    def __init__(self, source: str, line: int | None, kind: str, message: str):
+        self.source = str(source)
+        self.line = line
+        self.kind = kind
+        where = self.source if line is None else f"{self.source}:{line}"
+        super().__init__(f"{where}: {kind}: {message}" if kind else f"{where}: {message}")

@@ -29,7 +29,9 @@ of passages; every test layout has cycles), and val uses kinds of its own, for c
 | test  | u_corridor_a  | u_corridor  | 305  |
 
 Besides: maps/examples/ros_office.yaml + .pgm, a bare ROS map_server map (only the ROS keys) made by
-rasterizing `generate("office", 401)`, to show that any ROS map loads.
+rasterizing `generate("office", 401)`, to show that any ROS map loads; and
+maps/examples/ros_loop_20x14 and ros_loop_50x30, bare loop corridors (`mapgen.loop_building`) that
+`benchmarks/bench_slam.py --part loops` drives laps of.
 """
 
 from __future__ import annotations
@@ -44,10 +46,11 @@ sys.path.insert(0, str(MAPS.parent))  # run from a checkout without installing
 
 from fireugv.mapview import render_map  # noqa: E402
 from fireugv.sim.mapfile import MapSpec, load_map, parse_map  # noqa: E402
-from fireugv.sim.mapgen import generate, write_map, write_ros_map  # noqa: E402
+from fireugv.sim.mapgen import generate, loop_building, write_map, write_ros_map  # noqa: E402
 from fireugv.sim.topology import topology  # noqa: E402
 
 ROS_EXAMPLE = ("office", 401)
+LOOP_EXAMPLES = ((20.0, 14.0, 1), (50.0, 30.0, 2))  # width, height [m], seed
 TABLE_START, TABLE_END = "<!-- maps-table: written by generate_sets.py -->", "<!-- /maps-table -->"
 
 
@@ -90,6 +93,14 @@ def main() -> None:
     render_map(spec, MAPS / "png" / "examples" / "ros_office.png", title=title)
     lines.append(summary_row("examples", ros, spec, "ROS image", f"({kind} {seed})"))
     print(f"wrote {ros.relative_to(MAPS.parent)} and {ros.with_suffix('.pgm').name}")
+    for width, height, seed in LOOP_EXAMPLES:
+        data = loop_building(width, height, seed)
+        source = parse_map(data, f"loop_building({width}, {height}, {seed})", base_dir=MAPS)
+        ros = write_ros_map(source, MAPS / "examples" / f"ros_{data['name']}.yaml")
+        spec = load_map(ros)
+        render_map(spec, MAPS / "png" / "examples" / f"{ros.stem}.png", title=f"examples/{ros.stem}")
+        lines.append(summary_row("examples", ros, spec, "ROS image", f"(loop {seed})"))
+        print(f"wrote {ros.relative_to(MAPS.parent)} and {ros.with_suffix('.pgm').name}")
 
     readme = MAPS / "README.md"
     text = readme.read_text() if readme.is_file() else ""

@@ -295,7 +295,7 @@ def test_bench_slam_runs_small(tmp_path):
     res = bench_slam.run(maps=ROOT / "tests" / "data" / "box_room.yaml", steps=8, pin=False,
                          mapping={"size": 24.0})  # fmt: skip
     (row,) = res["per_map"].values()
-    assert set(row["modes"]) == {"kiss_icp", "wheel_odometry", "ground_truth"}
+    assert set(row["modes"]) == {"kiss_icp", "pose_graph", "wheel_odometry", "ground_truth"}
     for m in row["modes"].values():
         for key in ("label", "ate_m", "rpe_trans_m", "rpe_rot_deg", "iou", "precision", "recall",
                     "accuracy", "odometry_ms", "grid_ms"):  # fmt: skip
@@ -305,6 +305,7 @@ def test_bench_slam_runs_small(tmp_path):
     text = bench_slam.table(res)
     assert "ground-truth pose (oracle)" in text and "| **mean** | kiss-icp |" in text
     out, md = tmp_path / "b.json", tmp_path / "b.md"
-    bench_slam.main(["--maps", str(ROOT / "tests" / "data" / "box_room.yaml"), "--steps", "3",
-                     "--all-cores", "--set", "size=24", "--json", str(out), "--md", str(md)])  # fmt: skip
+    bench_slam.main(["--part", "short", "--maps", str(ROOT / "tests" / "data" / "box_room.yaml"),
+                     "--steps", "3", "--all-cores", "--set", "size=24", "--json", str(out),
+                     "--md", str(md)])  # fmt: skip
     assert '"steps": 3' in out.read_text() and "| map | pose |" in md.read_text()

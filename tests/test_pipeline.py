@@ -6,8 +6,8 @@ import numpy as np
 from conftest import ROOT
 
 from fireugv.config import MappingConfig, ObservationConfig, PerceptionConfig, SimConfig
+from fireugv.mapping.estimators import make_pose_estimator
 from fireugv.mapping.occupancy import OccupancyGrid
-from fireugv.mapping.odometry import make_pose_estimator
 from fireugv.observation import ObservationBuilder
 from fireugv.perception.detector import make_detector
 from fireugv.perception.heat_grid import HeatGrid

@@ -83,6 +83,13 @@ class OccupancyGrid:
         u8[free] = self._to_u8(lo_free)
         u8[ends] = self._to_u8(lo_ends)
 
+    def rebuild(self, scan_poses) -> None:
+        """Draw the grid afresh from ``(scan, pose)`` pairs (after a pose graph moved past poses)."""
+        self.reset()
+        for scan, pose in scan_poses:
+            self.update(scan, pose)
+        self.new_cells = 0
+
     # ------------------------------------------------------------------ reading the belief
     def probability(self) -> np.ndarray:
         """(H, W) float32 occupancy probability (0.5 where unknown)."""

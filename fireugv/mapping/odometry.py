@@ -10,6 +10,9 @@ the previous scan), and a ``label`` that every result carries:
 ``GroundTruthPose``  the true pose, start-anchored: the labelled oracle ablation (and the fast mode)
 ``WheelOdometryPose`` the integrated wheel odometry alone: the baseline kiss-icp must beat
 
+``fireugv.mapping.posegraph.PoseGraphSlam`` adds keyframes and loop closure to ``KissIcpOdometry``;
+``fireugv.mapping.estimators`` names them all for ``mapping.pose``.
+
 This is the one module that imports ``kiss_icp``.
 """
 
@@ -21,7 +24,6 @@ import math
 import numpy as np
 
 from ..config import MappingConfig
-from ..errors import ConfigError
 from ..geometry import Pose2
 from ..types import LidarScan, OdometryReading
 
@@ -122,6 +124,7 @@ class KissIcpOdometry:
     """
 
     label = "kiss-icp"
+    revision = 0  # past poses never change (``PoseGraphSlam`` counts its corrections)
 
     def __init__(self, cfg: MappingConfig):
         self.cfg = cfg
@@ -243,6 +246,7 @@ class GroundTruthPose:
     """
 
     label = "ground-truth pose (oracle)"
+    revision = 0  # past poses never change (``PoseGraphSlam`` counts its corrections)
 
     def __init__(self, cfg: MappingConfig | None = None):
         self.cfg = cfg
@@ -267,6 +271,7 @@ class WheelOdometryPose:
     """Wheel odometry alone (its integrated ``pose``: identity at reset, drifting)."""
 
     label = "wheel odometry"
+    revision = 0  # past poses never change (``PoseGraphSlam`` counts its corrections)
 
     def __init__(self, cfg: MappingConfig | None = None):
         self.cfg = cfg
@@ -279,18 +284,3 @@ class WheelOdometryPose:
     ) -> Pose2:
         return odom.pose
 
-
-ESTIMATORS = {
-    "kiss_icp": KissIcpOdometry,
-    "ground_truth": GroundTruthPose,
-    "wheel_odometry": WheelOdometryPose,
-}
-
-
-def make_pose_estimator(cfg: MappingConfig):
-    """The estimator ``cfg.pose`` names (one of ``ESTIMATORS``)."""
-    if cfg.pose not in ESTIMATORS:
-        raise ConfigError(
-            f"mapping.pose: expected one of {', '.join(ESTIMATORS)}, got {cfg.pose!r}"
-        )
-    return ESTIMATORS[cfg.pose](cfg)

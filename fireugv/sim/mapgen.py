@@ -155,3 +155,57 @@ def write_ros_map(spec: MapSpec, path: str | Path) -> Path:
     }
     path.write_text(yaml.dump(meta, Dumper=_dumper(), sort_keys=False))
     return path
+
+
+def loop_building(width: float, height: float, seed: int, corridor: float = 2.0) -> dict:
+    """A bare loop corridor ``corridor`` [m] wide round a solid core, ``width`` x ``height`` [m]
+    outside, as a map dict (walls only): the building a SLAM benchmark drives laps of.
+
+    Buttresses 0.2-0.4 m deep and 0.4-1.6 m wide stand out of both walls every 2-7 m (seeded), so
+    that a scan fixes the robot's place along a stretch of corridor as a real building's door
+    frames and columns do; their depth leaves the corridor's centre line clear for the robot.
+    """
+    if min(width, height) < 3 * corridor:
+        raise GenerateError(
+            f"loop_building: {width} x {height} m is too small for a {corridor} m loop"
+        )
+    rng = np.random.default_rng(seed)
+    t = 0.2  # [m] wall thickness
+    walls = [
+        {"from": [0.0, 0.0], "to": [width, 0.0], "thickness": t},
+        {"from": [width, 0.0], "to": [width, height], "thickness": t},
+        {"from": [width, height], "to": [0.0, height], "thickness": t},
+        {"from": [0.0, height], "to": [0.0, 0.0], "thickness": t},
+        {"center": [width / 2, height / 2], "size": [width - 2 * corridor, height - 2 * corridor]},
+    ]
+    c = corridor
+    # each side of the corridor's two walls: (start, end, the wall's inward unit normal)
+    sides = [
+        ((c, 0.0), (width - c, 0.0), (0, 1)), ((width, c), (width, height - c), (-1, 0)),
+        ((width - c, height), (c, height), (0, -1)), ((0.0, height - c), (0.0, c), (1, 0)),
+        ((c, c), (width - c, c), (0, -1)), ((width - c, c), (width - c, height - c), (1, 0)),
+        ((width - c, height - c), (c, height - c), (0, 1)), ((c, height - c), (c, c), (-1, 0)),
+    ]  # fmt: skip
+    for (x0, y0), (x1, y1), (nx, ny) in sides:
+        length = float(np.hypot(x1 - x0, y1 - y0))
+        ux, uy = (x1 - x0) / length, (y1 - y0) / length
+        s = float(rng.uniform(1.0, 4.0))
+        while s < length - 1.0:
+            depth, wide = float(rng.uniform(0.2, 0.4)), float(rng.uniform(0.4, 1.6))
+            cx, cy = (
+                x0 + ux * (s + wide / 2) + nx * depth / 2,
+                y0 + uy * (s + wide / 2) + ny * depth / 2,
+            )
+            size = [wide, depth] if ux else [depth, wide]
+            walls.append(
+                {"center": [round(cx, 3), round(cy, 3)], "size": [round(v, 3) for v in size]}
+            )
+            s += wide + float(rng.uniform(2.0, 7.0))
+    return {"name": f"loop_{width:g}x{height:g}", "walls": walls}
+
+
+def loop_waypoints(width: float, height: float, corridor: float = 2.0) -> np.ndarray:
+    """(4, 2) [m] the corners of ``loop_building``'s corridor centre line, counter-clockwise from
+    the lower left."""
+    h = corridor / 2
+    return np.array([[h, h], [width - h, h], [width - h, height - h], [h, height - h]])
