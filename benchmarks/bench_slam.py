@@ -29,6 +29,7 @@ import math
 import os
 import platform
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +40,7 @@ from fireugv.config import MappingConfig, SimConfig, override
 from fireugv.demo import ScriptedDriver
 from fireugv.geometry import Pose2, wrap_angle
 from fireugv.mapping.estimators import ESTIMATORS
+from fireugv.mapping.logs import relative_pose
 from fireugv.mapping.metrics import (
     ate_rmse,
     map_agreement,
@@ -47,6 +49,7 @@ from fireugv.mapping.metrics import (
     rpe_rmse,
     true_occupancy_on,
 )
+from fireugv.mapping.noise import GENERIC_WHEELS, fit_wheel_noise, prior_of
 from fireugv.mapping.occupancy import OccupancyGrid
 from fireugv.runmeta import git_commit
 from fireugv.sim.mapfile import load_map
@@ -58,6 +61,8 @@ from fireugv.types import Action
 ROOT = Path(__file__).resolve().parents[1]
 MODES = ("kiss_icp", "pose_graph", "wheel_odometry", "ground_truth")
 LOOP_MODES = ("pose_graph", "kiss_icp", "wheel_odometry")
+LOOP_MAPS = (ROOT / "maps" / "examples" / "ros_loop_20x14.yaml",
+             ROOT / "maps" / "examples" / "ros_loop_50x30.yaml")  # fmt: skip
 
 
 def drive(spec, sim: SimConfig, cfg: MappingConfig, steps: int, seed: int, modes=MODES) -> dict:
@@ -150,69 +155,139 @@ class LapDriver:
         return int(Action.FORWARD)
 
 
-def lap_drive(map_path, laps: float, noise: float, cfg: MappingConfig, seed: int = 0,
-              modes=LOOP_MODES) -> dict:  # fmt: skip
-    """``laps`` laps of a ``loop_building`` map (its size in its name) with wheel noise ``noise``
-    times the simulator's; each estimator's ATE and its error over short and long relations."""
+@dataclass
+class LapRecord:
+    """A recorded lap drive: per scan its stamp, scan, wheel reading and true start-anchored pose."""
+
+    name: str
+    laps: float
+    noise: float
+    stamps: np.ndarray
+    scans: list
+    readings: list
+    truth: np.ndarray
+
+
+def record_laps(map_path, laps: float, noise: float, seed: int = 0, lidar: dict | None = None):
+    """``laps`` laps of a ``loop_building`` map (its size in its name), the wheels ``noise`` times
+    noisier than the simulator's and ``lidar`` overriding ``LidarConfig`` fields; fires removed."""
     spec = load_map(map_path)
     width, height = (float(v) for v in spec.name.split("_")[-1].split("x"))
     corners = loop_waypoints(width, height)
     base = SimConfig()
     o = base.odometry
-    sim = dataclasses.replace(base, odometry=dataclasses.replace(
+    odometry = dataclasses.replace(
         o, trans_noise=o.trans_noise * noise, rot_noise=o.rot_noise * noise,
-        rot_per_trans_noise=o.rot_per_trans_noise * noise, scale_bias_std=o.scale_bias_std * noise))  # fmt: skip
+        rot_per_trans_noise=o.rot_per_trans_noise * noise, scale_bias_std=o.scale_bias_std * noise)  # fmt: skip
+    sim = dataclasses.replace(base, odometry=odometry,
+                              lidar=override(base.lidar, lidar or {}, "lidar"))  # fmt: skip
     world = World(spec, sim)
-    lidar, wheels = Lidar2D(sim.lidar), WheelOdometry(sim.odometry)
+    sensor, wheels = Lidar2D(sim.lidar), WheelOdometry(sim.odometry)
     world.reset(seed=seed)
     world.set_fires(np.zeros((0, 2)), np.zeros(0), np.zeros(0))  # a bare building: nothing burns
     start = Pose2(float(corners[0, 0]), float(corners[0, 1]), 0.0)
     world.place_robot(start)
-    lidar.reset(world)
+    sensor.reset(world)
     wheels.reset(world)
     driver = LapDriver(corners)
-    estimators = {m: ESTIMATORS[m](cfg) for m in modes}
-    secs = dict.fromkeys(modes, 0.0)
-    path_true, path = [], {m: [] for m in modes}
-    scan, reading = lidar.read(world), wheels.read(world)
+    scans, readings, truth = [], [], []
+    scan, reading = sensor.read(world), wheels.read(world)
     for _ in range(int(laps * len(driver.line) * 4)):  # a lap takes ~1.3 steps a line point
         if driver.laps >= laps:
             break
         pose_true = world.robot.pose
-        path_true.append(start.between(pose_true).as_array())
-        for m in modes:
-            t0 = time.perf_counter()
-            path[m].append(estimators[m].update(scan, reading, pose_true).as_array())
-            secs[m] += time.perf_counter() - t0
+        scans.append(scan)
+        readings.append(reading)
+        truth.append(start.between(pose_true).as_array())
         world.step(driver.act(pose_true))
-        scan, reading = lidar.read(world), wheels.read(world)
+        scan, reading = sensor.read(world), wheels.read(world)
     world.close()
-    true_path = np.array(path_true)
-    dt = sim.physics.control_dt
-    stamps = np.arange(len(true_path)) * dt
-    lap_s = len(true_path) * dt / laps
-    spans = {"short": relation_pairs(stamps, 5.0, 10.0, every=10),
-             "long": relation_pairs(stamps, 0.9 * lap_s, every=10)}  # fmt: skip
-    rows = {}
-    for m in modes:
-        est = estimators[m]
-        traj = est.trajectory() if hasattr(est, "trajectory") else np.array(path[m])
-        row = {"label": est.label, "ate_m": ate_rmse(traj, true_path),
-               "online_ate_m": ate_rmse(np.array(path[m]), true_path),
-               "ms_per_scan": 1e3 * secs[m] / len(true_path)}  # fmt: skip
-        for name, pairs in spans.items():
-            rel = np.array(
-                [Pose2(*true_path[i]).between(Pose2(*true_path[j])).as_array() for i, j in pairs]
-            )
-            err = relation_error(stamps, traj, stamps[pairs], rel)
-            row.update({f"{name}_{k}": v for k, v in err.items()})
-        for k in ("loops_found", "loops_accepted", "loops_rejected", "loops_gated", "optimize_ms"):
-            if hasattr(est, k):
-                row[k] = getattr(est, k)
-        rows[m] = row
-    travelled = float(np.sum(np.hypot(*np.diff(true_path[:, :2], axis=0).T)))
-    return {"map": spec.name, "laps": laps, "noise": noise, "scans": len(true_path),
+    stamps = np.arange(len(scans)) * sim.physics.control_dt
+    return LapRecord(spec.name, laps, noise, stamps, scans, readings, np.array(truth))
+
+
+def score(rec: LapRecord, estimator) -> dict:
+    """Run ``estimator`` over the recorded drive: ATE of its final and online poses, relation error
+    over short (5-10 s) and long (>= 0.9 lap) spans, its loop counts and time per scan."""
+    online, secs = [], 0.0
+    for scan, reading in zip(rec.scans, rec.readings):
+        t0 = time.perf_counter()
+        online.append(estimator.update(scan, reading).as_array())
+        secs += time.perf_counter() - t0
+    online = np.array(online)
+    if hasattr(estimator, "finish"):
+        estimator.finish()
+    traj = estimator.trajectory() if hasattr(estimator, "trajectory") else online
+    lap_s = len(rec.stamps) * (rec.stamps[1] - rec.stamps[0]) / rec.laps
+    spans = {"short": relation_pairs(rec.stamps, 5.0, 10.0, every=10),
+             "long": relation_pairs(rec.stamps, 0.9 * lap_s, every=10)}  # fmt: skip
+    row = {"label": estimator.label, "ate_m": ate_rmse(traj, rec.truth),
+           "online_ate_m": ate_rmse(online, rec.truth), "ms_per_scan": 1e3 * secs / len(online)}  # fmt: skip
+    for name, pairs in spans.items():
+        rel = relative_pose(rec.truth[pairs[:, 0]], rec.truth[pairs[:, 1]])
+        err = relation_error(rec.stamps, traj, rec.stamps[pairs], rel)
+        row.update({f"{name}_{k}": v for k, v in err.items()})
+    for k in ("loops_found", "loops_accepted", "loops_rejected", "loops_gated", "optimize_ms"):
+        if hasattr(estimator, k):
+            row[k] = getattr(estimator, k)
+    return row
+
+
+def _summary(rec: LapRecord, rows: dict) -> dict:
+    travelled = float(np.sum(np.hypot(*np.diff(rec.truth[:, :2], axis=0).T)))
+    return {"map": rec.name, "laps": rec.laps, "noise": rec.noise, "scans": len(rec.scans),
             "distance_m": travelled, "modes": rows}  # fmt: skip
+
+
+def lap_drive(map_path, laps: float, noise: float, cfg: MappingConfig, seed: int = 0,
+              modes=LOOP_MODES) -> dict:  # fmt: skip
+    """``record_laps``, then ``score`` for each estimator in ``modes`` on ``cfg``."""
+    rec = record_laps(map_path, laps, noise, seed)
+    return _summary(rec, {m: score(rec, ESTIMATORS[m](cfg)) for m in modes})
+
+
+PRIOR_LIDAR = {"fov": math.pi, "beams": 181, "max_range": 30.0, "noise_std": 0.02}
+"""the ``prior`` part's laser: 181 beams over 180 degrees to 30 m, 2 cm noise (a SICK LMS-like
+scanner, as on the robots of the public 2D SLAM logs)"""
+
+
+def run_prior(map_path=LOOP_MAPS[1], laps: float = 2, noise: float = 4.0, seed: int = 0,
+              pin: bool = True, mapping: dict | None = None) -> dict:  # fmt: skip
+    """The wheel-odometry prior: laps with a 180-degree laser and wheels ``noise`` times the
+    simulator's, each estimator with the simulator's prior (``MappingConfig``'s defaults),
+    ``GENERIC_WHEELS`` (``fireugv slam``'s default) and the prior fitted from the same drive."""
+    if pin and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    rec = record_laps(map_path, laps, noise, seed, PRIOR_LIDAR)
+    base = override(MappingConfig(size=128.0, max_range=PRIOR_LIDAR["max_range"]), mapping or {},
+                    "mapping")  # fmt: skip
+    fitted = fit_wheel_noise(zip(rec.scans, rec.readings), base)
+    priors = {"simulator": {}, "generic": GENERIC_WHEELS, "fitted": fitted["mapping"]}
+    rows = {}
+    for name, prior in priors.items():
+        cfg = override(base, dict(prior), "prior")
+        for m in ("kiss_icp", "pose_graph"):
+            rows[f"{m}/{name}"] = {**score(rec, ESTIMATORS[m](cfg)), "prior": name, **prior_of(cfg)}
+    return {"part": "prior", "lidar": PRIOR_LIDAR, "fitted_steps": fitted["steps"],
+            "seed": seed, "commit": git_commit(), **_summary(rec, rows)}  # fmt: skip
+
+
+def table_prior(result: dict) -> str:
+    lines = [
+        f"{result['map']}, {result['laps']:g} laps, 181-beam 180-degree laser to 30 m, wheel noise "
+        f"{result['noise']:g}x the simulator's; the wheel-odometry prior the estimator assumes",
+        "",
+        "| pose | prior | trans std /m | rot std /rad | rot std /m | ATE m (final) | "
+        "long relations m | short relations m |",
+        "|---|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for m in result["modes"].values():
+        lines.append(
+            f"| {m['label']} | {m['prior']} | {m['prior_trans_std']:.3f} | {m['prior_rot_std']:.3f} | "
+            f"{m['prior_rot_per_m']:.3f} | {m['ate_m']:.3f} | {m['long_trans_mean_m']:.3f} ± "
+            f"{m['long_trans_std_m']:.3f} | {m['short_trans_mean_m']:.3f} ± {m['short_trans_std_m']:.3f} |"
+        )
+    return "\n".join(lines)
 
 
 def run(
@@ -250,8 +325,6 @@ def run(
     }  # fmt: skip
 
 
-LOOP_MAPS = (ROOT / "maps" / "examples" / "ros_loop_20x14.yaml",
-             ROOT / "maps" / "examples" / "ros_loop_50x30.yaml")  # fmt: skip
 
 
 def run_loops(maps=LOOP_MAPS, laps: float = 3, noise: float = 4.0, seed: int = 0, pin: bool = True,
@@ -275,14 +348,14 @@ def table_loops(result: dict) -> str:
         f"{result['noise']:g}x the simulator's (seed {result['seed']}, {result['cores']} core)",
         "",
         "| map | pose | scans | distance m | ATE m (final) | ATE m (online) | short relations m "
-        "| short deg | long relations m | long deg | loops verified / accepted / rejected "
+        "| short deg | long relations m | long deg | loops verified / accepted / rejected / gated "
         "| ms per scan |",
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for name, r in result["per_map"].items():
         for m in r["modes"].values():
-            loops = (f"{m['loops_found']} / {m['loops_accepted']} / {m['loops_rejected']}"
-                     if "loops_found" in m else "-")  # fmt: skip
+            loops = (f"{m['loops_found']} / {m['loops_accepted']} / {m['loops_rejected']} / "
+                     f"{m['loops_gated']}" if "loops_found" in m else "-")  # fmt: skip
             lines.append(
                 f"| {name} | {m['label']} | {r['scans']} | {r['distance_m']:.0f} | {m['ate_m']:.3f} | "
                 f"{m['online_ate_m']:.3f} | {m['short_trans_mean_m']:.3f} ± {m['short_trans_std_m']:.3f} | "
@@ -291,7 +364,11 @@ def table_loops(result: dict) -> str:
                 f"{m['long_rot_mean_deg']:.2f} ± {m['long_rot_std_deg']:.2f} | {loops} | "
                 f"{m['ms_per_scan']:.2f} |"
             )
-    lines.append("")
+    lines += ["", "loops: verified = candidates ICP checked; rejected = passed ICP, failed the graph's "
+              "chi-square test; gated = Scan Context look-alikes the graph's uncertainty ruled out "
+              "before ICP. Relations: short 5-10 s apart, long at least 0.9 lap apart; final = "
+              "the trajectory after the last optimisation, online = the poses as given scan by scan",
+              ""]  # fmt: skip
     for name, r in result["per_map"].items():
         rows = r["modes"]
         if "pose_graph" in rows and "kiss_icp" in rows:
@@ -338,7 +415,7 @@ def table(result: dict) -> str:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--part", choices=["short", "loops", "all"], default="all")
+    ap.add_argument("--part", choices=["short", "loops", "prior", "all"], default="all")
     ap.add_argument(
         "--maps", default=str(ROOT / "maps" / "test"), help="short: folder of maps or one map YAML"
     )
@@ -374,6 +451,9 @@ def main(argv=None) -> None:
         result["loops"] = run_loops(args.loop_maps, args.laps, args.noise, args.seed,
                                     pin=not args.all_cores, mapping=mapping)  # fmt: skip
         texts.append(table_loops(result["loops"]))
+    if args.part in ("prior", "all"):
+        result["prior"] = run_prior(seed=args.seed, pin=not args.all_cores, mapping=mapping)
+        texts.append(table_prior(result["prior"]))
     text = "\n\n".join(texts)
     print(text)
     for path, body in ((args.json, json.dumps(result, indent=2)), (args.md, text + "\n")):

@@ -73,6 +73,8 @@ def run_log(log: LaserLog, cfg: MappingConfig, progress=None) -> SlamResult:
         pairs.append(scan)
         if progress is not None:
             progress.update(1)
+    if hasattr(estimator, "finish"):
+        estimator.finish()
     secs = time.perf_counter() - t0
     online = np.array(online).reshape(-1, 3)
     traj = _trajectory(estimator, online)

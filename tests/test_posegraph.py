@@ -250,3 +250,25 @@ def test_the_default_robot_profile_is_not_the_simulators():
     assert cfg.prior_trans_std == GENERIC_WHEELS["prior_trans_std"] > 2 * SimConfig().odometry.trans_noise
     mine = robot_profile(MappingConfig(), {"mapping": {"prior_trans_std": 0.07}})
     assert mine.prior_trans_std == 0.07
+
+
+def test_finish_optimises_only_when_a_loop_edge_was_added():
+    est = PoseGraphSlam(MappingConfig(size=20.0))
+    a = np.linspace(-math.pi, math.pi, 90, endpoint=False).astype(np.float32)
+    r = (3.0 / np.maximum(np.abs(np.cos(a)), np.abs(np.sin(a)))).astype(np.float32)  # a square room
+    from fireugv.types import OdometryReading
+
+    for _ in range(3):
+        est.update(LidarScan(a, r, 8.0), OdometryReading(Pose2(), Pose2(), 0.0, 0.0))
+    est.finish()
+    assert est.revision == 0 and len(est.trajectory()) == 3
+
+
+def test_the_loop_edge_diagnostic_runs_on_a_short_drive(capsys):
+    import runpy
+
+    main = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "loop_edges.py"))["main"]
+    main(["--map", str(LOOP_MAP), "--laps", "1.3", "--laser", "360"])
+    out = capsys.readouterr().out
+    assert "loops accepted" in out and "loop edges: translation error" in out
+    assert "odometry edges: heading error summed" in out

@@ -13,6 +13,7 @@ from conftest import ROOT
 
 import fireugv  # noqa: F401  (registers FireUGV-v0)
 from fireugv.cli import main
+from fireugv.record import read_recording
 from fireugv.sim.mapfile import load_map
 
 
@@ -40,6 +41,9 @@ def test_slam_maps_a_log_and_the_map_loads_as_a_world(drive, capsys):
     assert summary["scans"] == 150 and summary["estimator"] == "kiss-icp + pose graph"
     assert summary["relations"]["n"] > 0 and summary["relations"]["skipped"] == 0
     assert summary["relations"]["trans_mean_m"] < 0.05 and summary["ate_m"] < 0.1
+    rrd = read_recording(out / "slam.rrd")
+    assert {"map/occupancy", "map/trajectory", "map/robot", "map/scan"} <= set(rrd["entities"])
+    assert rrd["rows"]["map/scan"] == len(range(0, 150, 20))
     tum = np.loadtxt(out / "trajectory.tum")
     assert tum.shape == (150, 8)
     stamps = [float(line.split()[-3]) for line in (drive / "drive.clf").read_text().splitlines()

@@ -109,29 +109,42 @@ class PoseGraph:
         return float(e @ edge.information @ e)
 
     def optimize(self, iterations: int = 50) -> None:
-        """Levenberg-Marquardt over every node; updates ``poses``."""
+        """Levenberg-Marquardt over every node, twice: every edge Gaussian first, then from that
+        solution with the Cauchy kernel on the robust edges. Updates ``poses``.
+
+        A kernel is only as good as its starting point: before the first loop closes the drift
+        can put a true loop edge many sigmas from the estimate, where a Cauchy kernel gives it
+        almost no weight and the loop stays open. The Gaussian pass closes it (every loop edge has
+        passed verification and the graph's chi-square gate); the robust pass then weakens an
+        edge that the other loops disagree with.
+        """
         import gtsam
 
-        graph = gtsam.NonlinearFactorGraph()
         values = gtsam.Values()
         for k, p in enumerate(self.poses):
             values.insert(k, gtsam.Pose2(p.x, p.y, p.yaw))
+        params = gtsam.LevenbergMarquardtParams()
+        params.setMaxIterations(iterations)
+        for robust in (False, True):
+            graph = self._factors(gtsam, values, robust)
+            values = gtsam.LevenbergMarquardtOptimizer(graph, values, params).optimize()
+        self.poses = [
+            Pose2(float(q.x()), float(q.y()), float(q.theta()))
+            for q in (values.atPose2(k) for k in range(len(self.poses)))
+        ]
+
+    def _factors(self, gtsam, values, robust: bool):
+        graph = gtsam.NonlinearFactorGraph()
         anchor = gtsam.noiseModel.Isotropic.Sigma(3, 1e-6)
-        graph.add(gtsam.PriorFactorPose2(0, values.atPose2(0), anchor))
+        graph.add(gtsam.PriorFactorPose2(0, gtsam.Pose2(*self.poses[0].as_array()), anchor))
         for e in self.edges:
             noise = gtsam.noiseModel.Gaussian.Information(e.information)
-            if e.robust:
+            if robust and e.robust:
                 kernel = gtsam.noiseModel.mEstimator.Cauchy(self.robust_kernel)
                 noise = gtsam.noiseModel.Robust.Create(kernel, noise)
             z = gtsam.Pose2(e.z.x, e.z.y, e.z.yaw)
             graph.add(gtsam.BetweenFactorPose2(e.i, e.j, z, noise))
-        params = gtsam.LevenbergMarquardtParams()
-        params.setMaxIterations(iterations)
-        result = gtsam.LevenbergMarquardtOptimizer(graph, values, params).optimize()
-        self.poses = [
-            Pose2(float(q.x()), float(q.y()), float(q.theta()))
-            for q in (result.atPose2(k) for k in range(len(self.poses)))
-        ]
+        return graph
 
 
 @dataclass
@@ -143,6 +156,8 @@ class Keyframe:
     cloud: np.ndarray
     """(k, 2) densified returns of the scans since the previous keyframe, in this keyframe's frame"""
     descriptor: np.ndarray
+    scan: int
+    """the index of the scan that made the keyframe (0 = the first scan since reset)"""
 
 
 class PoseGraphSlam:
@@ -200,6 +215,12 @@ class PoseGraphSlam:
         self.pose = self.graph.poses[k].compose(rel)
         return self.pose
 
+    def finish(self) -> None:
+        """Optimise the graph once more with every edge so far (at the end of a log)."""
+        if len(self.graph.poses) > 1 and len(self.graph.edges) > len(self.graph.odometry):
+            self.graph.optimize()
+            self.revision += 1
+
     # ------------------------------------------------------------------ reading the result
     def scan_poses(self):
         """Every scan so far with its current (corrected) pose: ``(scan, Pose2)`` pairs, in order."""
@@ -221,7 +242,7 @@ class PoseGraphSlam:
         g = self.cfg.graph
         cloud = voxel_down(p.inverse().transform(np.concatenate(self._pending)), g.cloud_voxel)
         self._pending = []
-        kf = Keyframe(p, self._travel, cloud, self.context.describe(cloud))
+        kf = Keyframe(p, self._travel, cloud, self.context.describe(cloud), len(self._scans))
         if not self.keyframes:
             self.graph.add_node(p)
         else:
