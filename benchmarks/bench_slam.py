@@ -39,7 +39,7 @@ import fireugv
 from fireugv.config import MappingConfig, SimConfig, override
 from fireugv.demo import ScriptedDriver
 from fireugv.geometry import Pose2, wrap_angle
-from fireugv.mapping.estimators import ESTIMATORS
+from fireugv.mapping.estimators import ESTIMATORS, make_pose_estimator
 from fireugv.mapping.logs import relative_pose
 from fireugv.mapping.metrics import (
     ate_rmse,
@@ -59,8 +59,10 @@ from fireugv.sim.world import World
 from fireugv.types import Action
 
 ROOT = Path(__file__).resolve().parents[1]
-MODES = ("kiss_icp", "pose_graph", "wheel_odometry", "ground_truth")
-LOOP_MODES = ("pose_graph", "kiss_icp", "wheel_odometry")
+MODES = ("kiss_icp", "pose_graph", "point_to_line", "wheel_odometry", "ground_truth")
+VARIANTS = {"pose_graph_p2l": {"pose": "pose_graph", "graph": {"front_end": "point_to_line"}}}
+"""estimators named beyond ``mapping.pose``'s own names: the pose graph on the point-to-line front-end"""
+LOOP_MODES = ("pose_graph_p2l", "point_to_line", "pose_graph", "kiss_icp", "wheel_odometry")
 LOOP_MAPS = (ROOT / "maps" / "examples" / "ros_loop_20x14.yaml",
              ROOT / "maps" / "examples" / "ros_loop_50x30.yaml")  # fmt: skip
 
@@ -239,11 +241,16 @@ def _summary(rec: LapRecord, rows: dict) -> dict:
             "distance_m": travelled, "modes": rows}  # fmt: skip
 
 
+def estimator_for(mode: str, cfg: MappingConfig):
+    """The estimator ``mode`` names (``mapping.pose`` or a ``VARIANTS`` key) on ``cfg``."""
+    return make_pose_estimator(override(cfg, VARIANTS.get(mode, {"pose": mode}), "mode"))
+
+
 def lap_drive(map_path, laps: float, noise: float, cfg: MappingConfig, seed: int = 0,
               modes=LOOP_MODES) -> dict:  # fmt: skip
     """``record_laps``, then ``score`` for each estimator in ``modes`` on ``cfg``."""
     rec = record_laps(map_path, laps, noise, seed)
-    return _summary(rec, {m: score(rec, ESTIMATORS[m](cfg)) for m in modes})
+    return _summary(rec, {m: score(rec, estimator_for(m, cfg)) for m in modes})
 
 
 PRIOR_LIDAR = {"fov": math.pi, "beams": 181, "max_range": 30.0, "noise_std": 0.02}
@@ -266,8 +273,8 @@ def run_prior(map_path=LOOP_MAPS[1], laps: float = 2, noise: float = 4.0, seed: 
     rows = {}
     for name, prior in priors.items():
         cfg = override(base, dict(prior), "prior")
-        for m in ("kiss_icp", "pose_graph"):
-            rows[f"{m}/{name}"] = {**score(rec, ESTIMATORS[m](cfg)), "prior": name, **prior_of(cfg)}
+        for m in ("kiss_icp", "pose_graph", "point_to_line", "pose_graph_p2l"):
+            rows[f"{m}/{name}"] = {**score(rec, estimator_for(m, cfg)), "prior": name, **prior_of(cfg)}
     return {"part": "prior", "lidar": PRIOR_LIDAR, "fitted_steps": fitted["steps"],
             "seed": seed, "commit": git_commit(), **_summary(rec, rows)}  # fmt: skip
 
@@ -371,13 +378,12 @@ def table_loops(result: dict) -> str:
               ""]  # fmt: skip
     for name, r in result["per_map"].items():
         rows = r["modes"]
-        if "pose_graph" in rows and "kiss_icp" in rows:
-            cut = rows["kiss_icp"]["long_trans_mean_m"] / max(
-                rows["pose_graph"]["long_trans_mean_m"], 1e-9
-            )
-            lines.append(f"- {name}: loop closure cuts the long-relation error {cut:.1f}x "
-                         f"(kiss-icp alone {rows['kiss_icp']['long_trans_mean_m']:.3f} m, with the "
-                         f"pose graph {rows['pose_graph']['long_trans_mean_m']:.3f} m)")  # fmt: skip
+        for graph, front in (("pose_graph", "kiss_icp"), ("pose_graph_p2l", "point_to_line")):
+            if graph in rows and front in rows:
+                alone, closed = rows[front]["long_trans_mean_m"], rows[graph]["long_trans_mean_m"]
+                lines.append(f"- {name}: loop closure cuts the long-relation error of "
+                             f"{rows[front]['label']} {alone / max(closed, 1e-9):.1f}x ({alone:.3f} m "
+                             f"alone, {closed:.3f} m with the pose graph)")  # fmt: skip
     return "\n".join(lines)
 
 

@@ -225,7 +225,9 @@ def cmd_slam(args) -> int:
     log = read_log(args.log, args.format, **kw)
     out_folder(args.out)
     sensor_range = max(s.max_range for s in log.scans)
-    cfg = MappingConfig(pose=args.pose, cell=args.cell, max_range=min(sensor_range, args.max_range))
+    cfg = override(MappingConfig(pose=args.pose, cell=args.cell,
+                                 max_range=min(sensor_range, args.max_range)),
+                   {"graph": {"front_end": args.front_end}}, "--front-end")  # fmt: skip
     robot = None
     if args.robot:
         path = Path(args.robot)
@@ -437,8 +439,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = command(sub, "slam", "fireugv demo --steps 400 --carmen out/drive.clf && fireugv slam "
                 "out/drive.clf --relations out/drive.relations --out out/slam",
                 help="map a 2D laser log (CARMEN or CSV): trajectory, ROS map, PNG, Rerun, summary",
-                description="Run a 2D laser log through the SLAM estimator (kiss-icp odometry with "
-                "a loop-closing pose graph by default) and write trajectory.tum (a pose per scan, "
+                description="Run a 2D laser log through the SLAM estimator (point-to-line scan "
+                "matching with a loop-closing pose graph by default) and write trajectory.tum (a pose per scan, "
                 "the scan's timestamp), map.yaml + map.pgm (a ROS map_server map that `fireugv maps "
                 "check` accepts and FireUGV-v0 loads), trajectory.png, slam.rrd and summary.json/.md "
                 "into --out. The wheel-odometry prior is a generic robot's unless --robot gives "
@@ -447,8 +449,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=["auto", "carmen", "csv"], default="auto",
                    help="auto: .csv is CSV, anything else CARMEN")  # fmt: skip
     p.add_argument("--out", default="out/slam", help="folder for the outputs")
-    p.add_argument("--pose", choices=["pose_graph", "kiss_icp", "wheel_odometry"],
+    p.add_argument("--pose", choices=["pose_graph", "point_to_line", "kiss_icp", "wheel_odometry"],
                    default="pose_graph", help="the estimator (mapping.pose)")  # fmt: skip
+    p.add_argument("--front-end", choices=["point_to_line", "kiss_icp"], default="point_to_line",
+                   help="the pose graph's odometry between keyframes (mapping.graph.front_end): "
+                   "point-to-line ICP to a local map (default: drifts less with a 180-degree "
+                   "laser) or kiss-icp (faster)")  # fmt: skip
     p.add_argument("--robot", metavar="FILE.yaml",
                    help="the robot's `mapping:` fields (its wheel-odometry prior_*), e.g. one "
                    "written by --fit-noise")  # fmt: skip

@@ -219,10 +219,33 @@ class OdometryConfig:
 
 
 @dataclass(frozen=True)
+class ScanMatchConfig:
+    """Point-to-line scan-to-map odometry (``mapping.pose: point_to_line``,
+    ``fireugv.mapping.scanmatch``; the pose graph's front-end with ``graph.front_end``)."""
+
+    window: int = 40
+    """[scans] the local map holds this many of the latest scans added to it"""
+    add_dist: float = 0.1
+    """[m] a scan joins the local map after this much motion since the last one that did ..."""
+    add_yaw: float = 0.05
+    """[rad] ... or this much turning"""
+    voxel: float = 0.05
+    """[m] the scan and the local map keep one point per cell of this size"""
+    iterations: int = 15
+    """[-] ICP iterations, the correspondence radius shrinking from ``max_dist``"""
+    max_dist: float = 0.5
+    """[m] the first iteration's correspondence radius (how far the wheels' prediction may be off)"""
+    min_fitness: float = 0.3
+    """[-] a match with fewer inliers (both ways) is not used: the pose follows the wheels"""
+
+
+@dataclass(frozen=True)
 class PoseGraphConfig:
     """The pose-graph back-end (``mapping.pose: pose_graph``, ``fireugv.mapping.posegraph``):
     keyframes, loop-closure search and verification, and the odometry edges' noise."""
 
+    front_end: str = "kiss_icp"
+    """the odometry between keyframes: ``kiss_icp`` or ``point_to_line``"""
     keyframe_dist: float = 0.5
     """[m] a new keyframe after this much travel since the last one"""
     keyframe_yaw: float = 0.35
@@ -272,8 +295,9 @@ class MappingConfig:
     """SLAM: kiss-icp scan-to-map odometry and the log-odds occupancy grid (``fireugv.mapping``)."""
 
     pose: str = "kiss_icp"
-    """``kiss_icp`` (estimated), ``pose_graph`` (kiss-icp with keyframes and loop closure),
-    ``ground_truth`` (the labelled oracle ablation) or ``wheel_odometry`` (the drifting baseline)"""
+    """``kiss_icp`` (estimated), ``point_to_line`` (point-to-line ICP to a local map of recent
+    scans), ``pose_graph`` (``graph.front_end`` with keyframes and loop closure), ``ground_truth``
+    (the labelled oracle ablation) or ``wheel_odometry`` (the drifting baseline)"""
     cell: float = 0.1
     """[m] occupancy / heat grid cell"""
     size: float = 64.0
@@ -324,6 +348,8 @@ class MappingConfig:
     """[-] clamp: a free cell turns occupied again after a few hits"""
     l_max: float = 2.0
     """[-] clamp: a ghost (cart gone) clears after l_max / -l_free = 5 see-through scans"""
+    icp: ScanMatchConfig = field(default_factory=ScanMatchConfig)
+    """the point-to-line odometry's settings (``pose: point_to_line``, ``graph.front_end``)"""
     graph: PoseGraphConfig = field(default_factory=PoseGraphConfig)
     """the pose-graph back-end's settings (used by ``pose: pose_graph``)"""
 

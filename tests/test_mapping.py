@@ -295,7 +295,8 @@ def test_bench_slam_runs_small(tmp_path):
     res = bench_slam.run(maps=ROOT / "tests" / "data" / "box_room.yaml", steps=8, pin=False,
                          mapping={"size": 24.0})  # fmt: skip
     (row,) = res["per_map"].values()
-    assert set(row["modes"]) == {"kiss_icp", "pose_graph", "wheel_odometry", "ground_truth"}
+    assert set(row["modes"]) == {"kiss_icp", "pose_graph", "point_to_line", "wheel_odometry",
+                                 "ground_truth"}
     for m in row["modes"].values():
         for key in ("label", "ate_m", "rpe_trans_m", "rpe_rot_deg", "iou", "precision", "recall",
                     "accuracy", "odometry_ms", "grid_ms"):  # fmt: skip

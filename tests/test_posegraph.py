@@ -176,8 +176,10 @@ def test_laps_of_a_loop_close_it_and_cut_the_long_relation_error():
     import bench_slam
 
     r = bench_slam.lap_drive(LOOP_MAP, 1.4, 4.0, MappingConfig(size=40.0),
-                             modes=("pose_graph", "kiss_icp"))  # fmt: skip
-    pg, kiss = r["modes"]["pose_graph"], r["modes"]["kiss_icp"]
+                             modes=("pose_graph", "kiss_icp", "pose_graph_p2l"))  # fmt: skip
+    pg, kiss, p2l = (r["modes"][m] for m in ("pose_graph", "kiss_icp", "pose_graph_p2l"))
+    assert p2l["label"] == "point-to-line ICP + pose graph" and p2l["loops_accepted"] >= 1
+    assert p2l["long_trans_mean_m"] < kiss["long_trans_mean_m"] / 2
     assert pg["loops_accepted"] >= 1
     assert pg["loops_gated"] >= 1  # corridor stretches that look alike were proposed, ruled out
     assert pg["long_n"] > 0 and pg["long_trans_mean_m"] < kiss["long_trans_mean_m"] / 2

@@ -38,7 +38,7 @@ def test_slam_maps_a_log_and_the_map_loads_as_a_world(drive, capsys):
                  "summary.json", "summary.md"):  # fmt: skip
         assert (out / name).stat().st_size > 0, name
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["scans"] == 150 and summary["estimator"] == "kiss-icp + pose graph"
+    assert summary["scans"] == 150 and summary["estimator"] == "point-to-line ICP + pose graph"
     assert summary["relations"]["n"] > 0 and summary["relations"]["skipped"] == 0
     assert summary["relations"]["trans_mean_m"] < 0.05 and summary["ate_m"] < 0.1
     rrd = read_recording(out / "slam.rrd")

@@ -6,9 +6,11 @@ from ..config import MappingConfig
 from ..errors import ConfigError
 from .odometry import GroundTruthPose, KissIcpOdometry, WheelOdometryPose
 from .posegraph import PoseGraphSlam
+from .scanmatch import PointToLineOdometry
 
 ESTIMATORS = {
     "kiss_icp": KissIcpOdometry,
+    "point_to_line": PointToLineOdometry,
     "pose_graph": PoseGraphSlam,
     "ground_truth": GroundTruthPose,
     "wheel_odometry": WheelOdometryPose,

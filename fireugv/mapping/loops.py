@@ -110,23 +110,36 @@ def _normals(points: np.ndarray, tree: cKDTree, k: int = 6) -> np.ndarray:
     return vecs[:, :, 0]
 
 
+class IcpTarget:
+    """A target cloud prepared for ``icp_2d`` once: (m, 2) ``points``, their k-d tree and surface
+    normals (a local map that many scans are matched to)."""
+
+    def __init__(self, points: np.ndarray):
+        self.points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        self.tree = cKDTree(self.points)
+        self.normals = _normals(self.points, self.tree) if len(self.points) >= 10 else None
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+
 def icp_2d(
     source: np.ndarray,
-    target: np.ndarray,
+    target: np.ndarray | IcpTarget,
     guess: Pose2,
     iterations: int = 30,
     max_dist: float = 1.0,
     inlier_m: float = 0.1,
     point_std: float = 0.05,
 ) -> IcpMatch:
-    """Align (n, 2) ``source`` onto (m, 2) ``target`` by point-to-line ICP from ``guess`` (the
-    source frame in the target's). The correspondence radius shrinks from ``max_dist`` to
+    """Align (n, 2) ``source`` onto (m, 2) ``target`` (or a prepared ``IcpTarget``) by
+    point-to-line ICP from ``guess`` (the source frame in the target's). The correspondence radius shrinks from ``max_dist`` to
     ``2 * inlier_m`` over the iterations; residuals weigh by a Cauchy kernel of scale ``inlier_m``.
     """
     if len(source) < 10 or len(target) < 10:
         return IcpMatch(guess, 0.0, math.inf, 0, np.zeros((3, 3)))
-    tree = cKDTree(target)
-    normals = _normals(target, tree)
+    prepared = target if isinstance(target, IcpTarget) else IcpTarget(target)
+    target, tree, normals = prepared.points, prepared.tree, prepared.normals
     pose = guess
     radii = np.geomspace(max_dist, 2 * inlier_m, iterations)
     for radius in radii:

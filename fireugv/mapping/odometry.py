@@ -102,6 +102,49 @@ def point_to_line_information(scan: LidarScan, max_gap: float, point_std: float)
     return jac.T @ jac / point_std**2
 
 
+def wheel_prior_information(cfg: MappingConfig, delta: Pose2) -> np.ndarray:
+    """(3, 3) inverse covariance of the wheel-odometry prediction over the step ``delta`` (the
+    ``prior_*`` fields): an ICP correction ``c`` of information ``H`` is weighed against it,
+    ``(H + P^-1)^-1 H c``."""
+    dist = math.hypot(delta.x, delta.y)
+    std_t = cfg.prior_min_trans + cfg.prior_trans_std * dist
+    std_r = cfg.prior_min_rot + cfg.prior_rot_std * abs(delta.yaw) + cfg.prior_rot_per_m * dist
+    return np.diag([std_t**-2, std_t**-2, std_r**-2])
+
+
+class WheelScale:
+    """The wheels' distance scale (true / measured), the weighted least-squares ratio of the
+    along-track distance ICP finds to the distance the wheels measured: a wheel-radius error is the
+    wheels' one systematic drift, and along a corridor nothing else corrects it. A step counts by
+    how well the scan fixes its along-track position; the prior (1) weighs ``scale_prior_steps``
+    steps."""
+
+    def __init__(self, cfg: MappingConfig):
+        self.cfg = cfg
+        self.value = 1.0
+        self._weight = cfg.scale_prior_steps / cfg.prior_trans_std**2
+        self._sum = self._weight * self.value
+
+    def update(self, measured: Pose2, correction: np.ndarray, info: np.ndarray) -> None:
+        """Fold in one step: the wheels' ``measured`` increment, the robot-frame ``correction``
+        ICP made to the scaled prediction, and the ICP's (3, 3) ``info``."""
+        dist = math.hypot(measured.x, measured.y)
+        if dist < 1e-3:
+            return
+        u = np.array([measured.x, measured.y]) / dist
+        try:
+            var = float(u @ np.linalg.inv(info)[:2, :2] @ u)  # [m^2] ICP's along-track variance
+        except np.linalg.LinAlgError:
+            return
+        along = self.value * dist + float(u @ correction[:2])
+        weight = dist**2 / (var + (self.cfg.prior_trans_std * dist) ** 2)
+        if not (math.isfinite(weight) and weight > 0):
+            return
+        self._weight += weight
+        self._sum += weight * along / dist
+        self.value = self._sum / self._weight
+
+
 class KissIcpOdometry:
     """Scan-to-map LiDAR odometry with kiss-icp (Vizzo et al., "KISS-ICP: In Defense of Point-to-Point
     ICP", RA-L 2023) on planar scans lifted to z = 0, with wheel odometry as the motion prior.
@@ -159,9 +202,7 @@ class KissIcpOdometry:
         self._icp = KissICP(self._kiss_config())
         self.pose = Pose2()
         self.fallbacks = 0
-        self.wheel_scale = 1.0  # estimated true / measured wheel distance
-        self._scale_weight = c.scale_prior_steps / c.prior_trans_std**2
-        self._scale_sum = self._scale_weight * self.wheel_scale
+        self._scale = WheelScale(c)
 
     def update(
         self, scan: LidarScan, odom: OdometryReading, true_pose: Pose2 | None = None
@@ -196,41 +237,18 @@ class KissIcpOdometry:
         correction = predicted.between(se3_to_pose(aligned)).as_array()
         info = point_to_line_information(scan, c.densify_max_gap, c.point_std)
         step = np.linalg.solve(info + self._prior_information(delta), info @ correction)
-        self._calibrate_wheels(odom.delta, correction, info)
+        self._scale.update(odom.delta, correction, info)
         self.pose = predicted.compose(Pose2(float(step[0]), float(step[1]), float(step[2])))
         icp.local_map.update(keep, pose_to_se3(self.pose))
         return self.pose
 
-    def _prior_information(self, delta: Pose2) -> np.ndarray:
-        """(3, 3) inverse covariance of the wheel-odometry prediction over the step ``delta``: the
-        ICP correction is weighed against it, ``(H + P^-1)^-1 H c``."""
-        c = self.cfg
-        dist = math.hypot(delta.x, delta.y)
-        std_t = c.prior_min_trans + c.prior_trans_std * dist
-        std_r = c.prior_min_rot + c.prior_rot_std * abs(delta.yaw) + c.prior_rot_per_m * dist
-        return np.diag([std_t**-2, std_t**-2, std_r**-2])
+    @property
+    def wheel_scale(self) -> float:
+        """Estimated true / measured wheel distance (``WheelScale``)."""
+        return self._scale.value
 
-    def _calibrate_wheels(self, measured: Pose2, correction: np.ndarray, info: np.ndarray) -> None:
-        """Update ``wheel_scale``, the weighted least-squares ratio of the along-track distance ICP
-        finds to the distance the wheels measured (a wheel-radius error is the wheels' one
-        systematic drift, and along a corridor nothing else corrects it). A step counts by how well
-        the scan fixes its along-track position; the prior weighs ``scale_prior_steps`` steps."""
-        c = self.cfg
-        dist = math.hypot(measured.x, measured.y)
-        if dist < 1e-3:
-            return
-        u = np.array([measured.x, measured.y]) / dist
-        try:
-            var = float(u @ np.linalg.inv(info)[:2, :2] @ u)  # [m^2] ICP's along-track variance
-        except np.linalg.LinAlgError:
-            return
-        along = self.wheel_scale * dist + float(u @ correction[:2])
-        weight = dist**2 / (var + (c.prior_trans_std * dist) ** 2)
-        if not (math.isfinite(weight) and weight > 0):
-            return
-        self._scale_weight += weight
-        self._scale_sum += weight * along / dist
-        self.wheel_scale = self._scale_sum / self._scale_weight
+    def _prior_information(self, delta: Pose2) -> np.ndarray:
+        return wheel_prior_information(self.cfg, delta)
 
     def _follow_wheels(self, predicted: Pose2, why: str) -> Pose2:
         log.debug("kiss-icp skipped a scan (%s): following wheel odometry", why)

@@ -1,7 +1,8 @@
 """A pose-graph back-end behind the estimators' one verb, ``update(scan, odom) -> Pose2``.
 
-``PoseGraphSlam`` keeps ``KissIcpOdometry`` as its front-end and adds what a scan-to-map odometry
-cannot do alone: undo its drift when the robot comes back to a place it has mapped.
+``PoseGraphSlam`` keeps a scan-to-map odometry as its front-end (``graph.front_end``:
+``KissIcpOdometry`` or ``PointToLineOdometry``) and adds what it cannot do alone: undo its drift
+when the robot comes back to a place it has mapped.
 
 - **Keyframes** every ``graph.keyframe_dist`` metres or ``graph.keyframe_yaw`` radians of the
   front-end's motion; each holds the densified returns of the scans since the previous one, in
@@ -35,10 +36,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import MappingConfig
+from ..errors import ConfigError
 from ..geometry import Pose2
 from ..types import LidarScan, OdometryReading
 from .loops import IcpMatch, ScanContext, icp_2d, voxel_down
 from .odometry import KissIcpOdometry, densify
+from .scanmatch import PointToLineOdometry
+
+FRONT_ENDS = {"kiss_icp": KissIcpOdometry, "point_to_line": PointToLineOdometry}
 
 CHI2_3DOF_999 = 16.27  # 99.9 % quantile of the chi-square distribution with 3 degrees of freedom
 
@@ -170,11 +175,12 @@ class PoseGraphSlam:
     ``optimize_ms`` (time spent in the optimiser).
     """
 
-    label = "kiss-icp + pose graph"
-
     def __init__(self, cfg: MappingConfig):
         self.cfg = cfg
-        self.front = KissIcpOdometry(cfg)
+        if cfg.graph.front_end not in FRONT_ENDS:
+            raise ConfigError(f"mapping.graph.front_end: expected one of {', '.join(FRONT_ENDS)}, "
+                              f"got {cfg.graph.front_end!r}")  # fmt: skip
+        self.front = FRONT_ENDS[cfg.graph.front_end](cfg)
         self.context = ScanContext(max_range=cfg.graph.context_range)
         self.reset()
 
@@ -192,6 +198,10 @@ class PoseGraphSlam:
         self.revision = 0
         self.loops_found = self.loops_accepted = self.loops_rejected = self.loops_gated = 0
         self.optimize_ms = 0.0
+
+    @property
+    def label(self) -> str:
+        return f"{self.front.label} + pose graph"
 
     @property
     def fallbacks(self) -> int:
