@@ -27,8 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from .config import MappingConfig
+from .geometry import Pose2
 from .mapping.estimators import make_pose_estimator
-from .mapping.logs import LaserLog, write_tum
+from .mapping.logs import LaserLog, relative_pose, write_tum
 from .mapping.occupancy import OccupancyGrid
 from .sim.mapgen import ROS_FREE, ROS_OCCUPIED, ROS_UNKNOWN
 from .types import LidarScan
@@ -82,8 +83,6 @@ def run_log(log: LaserLog, cfg: MappingConfig, progress=None) -> SlamResult:
     size = max(cfg.size, 2 * math.ceil(reach))
     grid = OccupancyGrid(dataclasses.replace(cfg, size=float(size)))
     t1 = time.perf_counter()
-    from .geometry import Pose2
-
     grid.rebuild((scan, Pose2(*p)) for scan, p in zip(pairs, traj))
     stats = {
         "estimator": estimator.label,
@@ -173,7 +172,6 @@ def plot_trajectory(result: SlamResult, path: str | Path, title: str, truth=None
 def record(result: SlamResult, scans, path: str | Path, every: int = 10) -> Path:
     """A Rerun recording of the run: ``map/occupancy`` (static, north up in map metres: y flipped),
     ``map/trajectory``, and on the ``scan`` timeline the pose and every ``every``-th scan's returns."""
-    from .geometry import Pose2
     from .record import _rerun
 
     rr = _rerun()
@@ -236,6 +234,4 @@ def _anchored(truth):
     """(N, 3) ground truth seen from its first pose (the map frame), or None."""
     if truth is None:
         return None
-    from .mapping.logs import relative_pose
-
     return relative_pose(truth[:1], truth)

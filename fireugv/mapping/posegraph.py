@@ -31,6 +31,7 @@ This is the one module that imports ``gtsam``.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -154,6 +155,8 @@ class PoseGraph:
 
 @dataclass
 class Keyframe:
+    """One node's own data: where the front-end put it, its cloud and its place descriptor."""
+
     front: Pose2
     """the front-end's pose of the keyframe (its own, drifting, frame)"""
     travel: float
@@ -166,7 +169,8 @@ class Keyframe:
 
 
 class PoseGraphSlam:
-    """kiss-icp odometry with keyframes, verified loop closures and a GTSAM pose graph.
+    """A scan-to-map odometry (``graph.front_end``) with keyframes, verified loop closures and a
+    GTSAM pose graph.
 
     Attributes besides the estimator's ``pose``: ``revision`` (accepted loop closures so far: the
     poses of past scans changed when it grows), ``loops_found`` (candidates verified by ICP),
@@ -325,8 +329,6 @@ class PoseGraphSlam:
         return None
 
     def _close_loop(self, k: int) -> None:
-        import time
-
         g = self.cfg.graph
         passed = []  # (mahalanobis distance from the graph's prediction, j, match, covariance)
         for j, guess in self.candidates(k):
