@@ -51,6 +51,17 @@ SETS = {
 VAL_SEED = 300_000  # maps/val episodes of the gate: seeds no training run or other script uses
 DAGGER_SEED = 400_000  # maps/train episodes of DAgger round k: DAGGER_SEED * k + i
 AGREEMENT, CLOSED_LOOP = 0.90, 0.80  # the gate
+GENERATED_SEED = 10_000  # --generated layouts: seeds no shipped map uses
+
+
+def generate_train_maps(n: int, folder: Path) -> str:
+    """``n`` new layouts of the train kinds (kind i mod 5, seed ``GENERATED_SEED + i``) in ``folder``."""
+    from fireugv.sim.mapgen import TRAIN_KINDS, generate, write_map
+
+    for i in range(n):
+        kind = TRAIN_KINDS[i % len(TRAIN_KINDS)]
+        write_map(generate(kind, GENERATED_SEED + i, name=f"gen_{kind}_{i}"), folder / f"gen_{i:03d}.yaml")
+    return str(folder)
 
 
 def run_config(config: str, channels=(*ALL_CHANNELS, "cost_to_go"), vector=ALL_VECTOR,
@@ -177,6 +188,11 @@ def main(argv=None) -> int:
     ap.add_argument("--config", default=str(ROOT / "configs" / "main.yaml"), help="run config (teacher, network)")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=list(SETS), help="channel sets")
     ap.add_argument("--train-episodes", type=int, default=30, help="teacher episodes on maps/train")
+    ap.add_argument("--train-maps", default=str(ROOT / "maps" / "train"),
+                    help="folder of maps the teacher's fitted episodes run on (default maps/train)")
+    ap.add_argument("--generated", type=int, default=0, metavar="N",
+                    help="fit on N new layouts of the train kinds instead (fireugv.sim.mapgen, "
+                    f"seeds {GENERATED_SEED} + i, written to a temporary folder)")  # fmt: skip
     ap.add_argument("--val-episodes", type=int, default=12, help="fresh teacher and closed-loop episodes on maps/val")
     ap.add_argument("--steps", type=int, default=4000, help="behaviour-cloning batches of 64")
     ap.add_argument("--max-steps", type=int, default=0, help="episode length (default: the config's)")
@@ -192,7 +208,12 @@ def main(argv=None) -> int:
     import torch
 
     torch.set_num_threads(max(1, args.workers))
-    train_maps, val_maps = str(ROOT / "maps" / "train"), str(ROOT / "maps" / "val")
+    train_maps, val_maps = args.train_maps, str(ROOT / "maps" / "val")
+    generated = tempfile.TemporaryDirectory() if args.generated else None
+    if generated is not None:
+        train_maps = generate_train_maps(args.generated, Path(generated.name))
+    if Path(train_maps).resolve() in {(ROOT / "maps" / d).resolve() for d in ("val", "test")}:
+        ap.error(f"--train-maps {train_maps}: expected maps other than maps/val and maps/test")
     if args.max_steps < 0 or args.dagger < 0:
         ap.error("--max-steps, --dagger: expected 0 or more")
     full = run_config(args.config, max_steps=args.max_steps)
@@ -245,13 +266,21 @@ def main(argv=None) -> int:
     return 0
 
 
+def _maps_name(settings: dict) -> str:
+    """The fitted episodes' maps folder, relative to the repository when inside it."""
+    if settings.get("generated"):
+        return f"{settings['generated']} generated train-kind layouts"
+    path = Path(settings.get("train_maps") or ROOT / "maps" / "train").resolve()
+    return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
+
+
 def report(res: dict) -> str:
     s, t = res["settings"], res["teacher"]
     lines = [
         "# The offline gate: behaviour cloning of the teacher, per channel set",
         "",
         f"Teacher: the run config's heuristic (`{Path(s['config']).name}`), {s['train_episodes']} "
-        f"maps/train episodes ({s['train_states']} states) to fit on, {s['val_episodes']} fresh "
+        f"episodes on {_maps_name(s)} ({s['train_states']} states) to fit on, {s['val_episodes']} fresh "
         f"maps/val episodes ({s['val_states']} states) to measure on; {s['steps']} batches of 64, "
         f"seed {s['seed']}. The teacher on those maps/val episodes: navigation {t['nav']:.0%}, "
         f"extinguishing {t['ext']:.0%}.",
@@ -269,6 +298,10 @@ def report(res: dict) -> str:
                      f"{'pass' if r['passed'] else 'fail'} |")  # fmt: skip
     cmd = (f"python experiments/bc_gate.py --train-episodes {s['train_episodes']} --val-episodes "
            f"{s['val_episodes']} --steps {s['steps']} --seed {s['seed']}")  # fmt: skip
+    if s.get("generated"):
+        cmd += f" --generated {s['generated']}"
+    elif s.get("train_maps") and _maps_name(s) != "maps/train":
+        cmd += f" --train-maps {_maps_name(s)}"
     if s.get("dagger"):
         cmd += f" --dagger {s['dagger']}"
     if s.get("max_steps"):
