@@ -463,3 +463,17 @@ def test_the_bc_gate_runs_end_to_end_on_a_tiny_budget(tmp_path):
     assert res["rows"][3]["channels"][-1] == "trail" and "prev_action" in res["rows"][3]["vector"]
     text = (tmp_path / "README.md").read_text()
     assert "| coarse+search |" in text and "--dagger 1" in text and "--sets paper coarse+search" in text
+
+
+def test_the_bc_gate_generates_train_kind_layouts_and_refuses_held_out_maps(tmp_path, capsys):
+    gate = runpy.run_path(str(ROOT / "experiments" / "bc_gate.py"))
+    folder = gate["generate_train_maps"](6, tmp_path)
+    from fireugv.sim.mapfile import load_map
+    from fireugv.sim.mapgen import TRAIN_KINDS
+
+    specs = [load_map(p) for p in sorted(tmp_path.glob("*.yaml"))]
+    assert folder == str(tmp_path)
+    assert [s.name for s in specs] == [f"gen_{TRAIN_KINDS[i % 5]}_{i}" for i in range(6)]
+    with pytest.raises(SystemExit):
+        gate["main"](["--train-maps", str(ROOT / "maps" / "test"), "--out", str(tmp_path)])
+    assert "--train-maps" in capsys.readouterr().err
