@@ -33,14 +33,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 import fireugv
-from fireugv.config import MappingConfig, SimConfig, override
+from fireugv.config import MappingConfig, SimConfig, dotted_overrides, override
 from fireugv.demo import ScriptedDriver
-from fireugv.geometry import Pose2, wrap_angle
-from fireugv.mapping.estimators import ESTIMATORS, make_pose_estimator
-from fireugv.mapping.logs import relative_pose
+from fireugv.geometry import Pose2, relative_pose, wrap_angle
+from fireugv.mapping.estimators import (
+    ESTIMATORS,
+    draw_scan,
+    final_trajectory,
+    loop_stats,
+    make_pose_estimator,
+)
 from fireugv.mapping.metrics import (
     ate_rmse,
     map_agreement,
@@ -90,10 +94,7 @@ def drive(spec, sim: SimConfig, cfg: MappingConfig, steps: int, seed: int, modes
             revision = estimators[m].revision
             pose = estimators[m].update(scan, reading, pose_true)
             t1 = time.perf_counter()
-            if estimators[m].revision != revision:  # a loop closed: the grid is drawn again
-                grids[m].rebuild(estimators[m].scan_poses())
-            else:
-                grids[m].update(scan, pose)
+            draw_scan(grids[m], estimators[m], scan, pose, revision)
             t2 = time.perf_counter()
             secs[m][0] += t1 - t0
             secs[m][1] += t2 - t1
@@ -217,9 +218,7 @@ def score(rec: LapRecord, estimator) -> dict:
         online.append(estimator.update(scan, reading).as_array())
         secs += time.perf_counter() - t0
     online = np.array(online)
-    if hasattr(estimator, "finish"):
-        estimator.finish()
-    traj = estimator.trajectory() if hasattr(estimator, "trajectory") else online
+    traj = final_trajectory(estimator, online)
     lap_s = len(rec.stamps) * (rec.stamps[1] - rec.stamps[0]) / rec.laps
     spans = {"short": relation_pairs(rec.stamps, 5.0, 10.0, every=10),
              "long": relation_pairs(rec.stamps, 0.9 * lap_s, every=10)}  # fmt: skip
@@ -229,10 +228,7 @@ def score(rec: LapRecord, estimator) -> dict:
         rel = relative_pose(rec.truth[pairs[:, 0]], rec.truth[pairs[:, 1]])
         err = relation_error(rec.stamps, traj, rec.stamps[pairs], rel)
         row.update({f"{name}_{k}": v for k, v in err.items()})
-    for k in ("loops_found", "loops_accepted", "loops_rejected", "loops_gated", "optimize_ms"):
-        if hasattr(estimator, k):
-            row[k] = getattr(estimator, k)
-    return row
+    return row | loop_stats(estimator)
 
 
 def _summary(rec: LapRecord, rows: dict) -> dict:
@@ -439,14 +435,7 @@ def main(argv=None) -> None:
                          "--set graph.min_fitness=0.8 (repeatable)")  # fmt: skip
     ap.add_argument("--all-cores", action="store_true", help="do not pin the process to one core")
     args = ap.parse_args(argv)
-    mapping: dict = {}
-    for item in args.set:
-        key, _, value = item.partition("=")
-        *parents, leaf = key.split(".")
-        node = mapping
-        for p in parents:
-            node = node.setdefault(p, {})
-        node[leaf] = yaml.safe_load(value)
+    mapping = dotted_overrides(args.set)
     result, texts = {}, []
     if args.part in ("short", "all"):
         result["short"] = run(

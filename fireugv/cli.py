@@ -193,29 +193,13 @@ def cmd_demo(args) -> int:
     return 0
 
 
-def _set_values(items: list[str], flag: str = "--set") -> dict:
-    """``FIELD=VALUE`` overrides (dotted fields nest: ``graph.min_fitness=0.8``) as a dict."""
-    import yaml
-
-    values: dict = {}
-    for item in items:
-        key, eq, value = item.partition("=")
-        if not eq or not key:
-            raise FireUGVError(f"{flag} {item!r}: expected FIELD=VALUE")
-        *parents, leaf = key.split(".")
-        node = values
-        for p in parents:
-            node = node.setdefault(p, {})
-        node[leaf] = yaml.safe_load(value)
-    return values
-
-
 def cmd_slam(args) -> int:
     import yaml
     from tqdm import tqdm
 
-    from .config import MappingConfig, override
-    from .mapping.logs import read_log, relative_pose
+    from .config import MappingConfig, dotted_overrides, override
+    from .geometry import relative_pose
+    from .mapping.logs import read_log
     from .mapping.metrics import ate_rmse, read_relations, relation_error
     from .mapping.noise import fit_wheel_noise, prior_of, robot_profile
     from .slam import run_log, summary_table, within, write_outputs
@@ -236,7 +220,7 @@ def cmd_slam(args) -> int:
         robot = yaml.safe_load(path.read_text()) or {}
         if not isinstance(robot, dict):
             raise FireUGVError(f"--robot {path}: expected a mapping with a `mapping:` section")
-    cfg = override(robot_profile(cfg, robot), _set_values(args.set), "--set")
+    cfg = override(robot_profile(cfg, robot), dotted_overrides(args.set), "--set")
     if args.fit_noise:
         fit = fit_wheel_noise(((within(s, cfg.max_range), o) for _, s, o in log.readings()), cfg)
         body = {"mapping": fit["mapping"]}

@@ -495,6 +495,24 @@ class SimConfig:
     odometry: OdometryConfig = field(default_factory=OdometryConfig)
 
 
+def dotted_overrides(items, where: str = "--set") -> dict[str, Any]:
+    """``FIELD=VALUE`` strings as ``override``'s nested dict (a dotted field nests:
+    ``graph.min_fitness=0.8`` -> ``{"graph": {"min_fitness": 0.8}}``; VALUE is read as YAML)."""
+    import yaml
+
+    values: dict[str, Any] = {}
+    for item in items:
+        key, eq, value = item.partition("=")
+        if not eq or not key:
+            raise ConfigError(f"{where} {item!r}: expected FIELD=VALUE")
+        *parents, leaf = key.split(".")
+        node = values
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = yaml.safe_load(value)
+    return values
+
+
 def override(cfg: Any, values: dict[str, Any], where: str = "config") -> Any:
     """A copy of the frozen dataclass ``cfg`` with ``values`` (nested dicts) replacing its fields.
 

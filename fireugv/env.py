@@ -40,7 +40,7 @@ from gymnasium import spaces
 
 from .config import VECTOR_SIZES, EnvConfig
 from .geodesic import GeodesicDistance
-from .mapping.estimators import make_pose_estimator
+from .mapping.estimators import draw_scan, make_pose_estimator
 from .mapping.occupancy import OccupancyGrid
 from .observation import ObservationBuilder
 from .perception.detector import make_detector
@@ -180,10 +180,7 @@ class FireUGVEnv(gym.Env):
         self.last_scan = scan
         revision = self.pose_est.revision
         self.pose_estimate = self.pose_est.update(scan, odom, truth.robot_pose)
-        if self.pose_est.revision != revision:  # a loop closed: past scans moved
-            self.occupancy.rebuild(self.pose_est.scan_poses())
-        else:
-            self.occupancy.update(scan, self.pose_estimate)
+        draw_scan(self.occupancy, self.pose_est, scan, self.pose_estimate, revision)
         self._searched_now = 0  # heat-grid cells looked at for the first time this step
         if self.detector.sees and truth.step % self.cfg.camera_period == 0:
             rgb = self.camera.read(w)

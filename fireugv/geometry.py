@@ -55,6 +55,22 @@ class Pose2:
         c, s = math.cos(self.yaw), math.sin(self.yaw)
         return np.array([[c, -s, self.x], [s, c, self.y], [0.0, 0.0, 1.0]])
 
+    def adjoint(self) -> np.ndarray:
+        """(3, 3) adjoint of this pose: a correction ``d`` in its own frame (``self * d``) is the
+        correction ``adjoint() @ d`` in the parent frame (``D * self``)."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return np.array([[c, -s, self.y], [s, c, -self.x], [0.0, 0.0, 1.0]])
+
     @staticmethod
     def from_matrix(m: np.ndarray) -> Pose2:
         return Pose2(float(m[0, 2]), float(m[1, 2]), float(math.atan2(m[1, 0], m[0, 0])))
+
+
+def relative_pose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(..., 3) [m, m, rad] pose ``b`` seen from pose ``a`` (``a^-1 b``, ``Pose2.between`` row by
+    row); rows are ``x, y, yaw`` and broadcast (one ``a`` against many ``b``)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    d = b[..., :2] - a[..., :2]
+    c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
+    yaw = wrap_angle(np.asarray(b[..., 2] - a[..., 2]))
+    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], yaw], axis=-1)

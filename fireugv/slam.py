@@ -27,11 +27,11 @@ from pathlib import Path
 import numpy as np
 
 from .config import MappingConfig
-from .geometry import Pose2
-from .mapping.estimators import make_pose_estimator
-from .mapping.logs import LaserLog, relative_pose, write_tum
+from .geometry import Pose2, relative_pose
+from .mapping.estimators import final_trajectory, loop_stats, make_pose_estimator
+from .mapping.logs import LaserLog, write_tum
 from .mapping.occupancy import OccupancyGrid
-from .sim.mapgen import ROS_FREE, ROS_OCCUPIED, ROS_UNKNOWN
+from .sim.mapgen import ROS_FREE, ROS_OCCUPIED, ROS_UNKNOWN, write_ros_image
 from .types import LidarScan
 
 MAP_MARGIN = 2.0  # [m] the grid reaches this far past the farthest return drawn
@@ -46,11 +46,9 @@ class SlamResult:
     online: np.ndarray
     """(N, 3) the poses as the estimator returned them, scan by scan"""
     grid: OccupancyGrid
+    scans: list
+    """the scans as mapped (cut to ``max_range``)"""
     stats: dict
-
-
-def _trajectory(estimator, online: np.ndarray) -> np.ndarray:
-    return estimator.trajectory() if hasattr(estimator, "trajectory") else online
 
 
 def within(scan: LidarScan, max_range: float) -> LidarScan:
@@ -66,24 +64,22 @@ def run_log(log: LaserLog, cfg: MappingConfig, progress=None) -> SlamResult:
     """Every scan of ``log``, cut to ``cfg.max_range``, through the estimator ``cfg.pose`` names;
     the grid from the final poses (``cfg.size`` grows to hold every return drawn)."""
     estimator = make_pose_estimator(cfg)
-    online, pairs = [], []
+    online, scans = [], []
     t0 = time.perf_counter()
     for _, scan, odom in log.readings():
         scan = within(scan, cfg.max_range)
         online.append(estimator.update(scan, odom).as_array())
-        pairs.append(scan)
+        scans.append(scan)
         if progress is not None:
             progress.update(1)
-    if hasattr(estimator, "finish"):
-        estimator.finish()
-    secs = time.perf_counter() - t0
     online = np.array(online).reshape(-1, 3)
-    traj = _trajectory(estimator, online)
+    traj = final_trajectory(estimator, online)
+    secs = time.perf_counter() - t0
     reach = float(np.abs(traj[:, :2]).max()) + cfg.max_range + MAP_MARGIN if len(traj) else 10.0
     size = max(cfg.size, 2 * math.ceil(reach))
     grid = OccupancyGrid(dataclasses.replace(cfg, size=float(size)))
     t1 = time.perf_counter()
-    grid.rebuild((scan, Pose2(*p)) for scan, p in zip(pairs, traj))
+    grid.rebuild((scan, Pose2(*p)) for scan, p in zip(scans, traj))
     stats = {
         "estimator": estimator.label,
         "scans": len(log),
@@ -92,56 +88,31 @@ def run_log(log: LaserLog, cfg: MappingConfig, progress=None) -> SlamResult:
         "fallbacks": int(getattr(estimator, "fallbacks", 0)),
         "distance_m": float(np.sum(np.hypot(*np.diff(traj[:, :2], axis=0).T))),
         "wheel_scale": float(getattr(getattr(estimator, "front", estimator), "wheel_scale", 1.0)),
+        **loop_stats(estimator),
     }
-    for k in ("loops_found", "loops_accepted", "loops_rejected", "loops_gated", "optimize_ms"):
-        if hasattr(estimator, k):
-            stats[k] = getattr(estimator, k)
-    if hasattr(estimator, "keyframes"):
-        stats["keyframes"] = len(estimator.keyframes)
-    return SlamResult(log.stamps, traj, online, grid, stats)
+    return SlamResult(log.stamps, traj, online, grid, scans, stats)
 
 
-def ros_image(grid: OccupancyGrid) -> np.ndarray:
-    """(H, W) uint8 north-up ROS trinary image of ``grid``: 0 occupied, 254 free, 205 unseen."""
-    img = np.full(grid.spec.shape, ROS_UNKNOWN, dtype=np.uint8)
+def map_image(grid: OccupancyGrid, margin: int = 10) -> tuple[np.ndarray, float, float]:
+    """``grid`` as a north-up ROS trinary image (0 occupied, 254 free, 205 unseen) cut to the seen
+    cells plus ``margin`` cells: ``(image, origin_x, origin_y)``, the origin [m] being the image's
+    lower-left corner."""
+    spec = grid.spec
+    img = np.full(spec.shape, ROS_UNKNOWN, dtype=np.uint8)  # row 0: the lowest y
     img[grid.free()] = ROS_FREE
     img[grid.occupied()] = ROS_OCCUPIED
-    return np.flipud(img)  # image row 0 is the top: the largest y
-
-
-def cropped(grid: OccupancyGrid, margin: int = 10) -> tuple[np.ndarray, float, float]:
-    """``ros_image`` cut to the seen cells plus ``margin`` cells: (image, origin_x, origin_y)."""
     seen = np.argwhere(grid.seen)
-    spec = grid.spec
-    if len(seen) == 0:
-        return ros_image(grid), spec.origin_x, spec.origin_y
-    (r0, c0), (r1, c1) = seen.min(axis=0) - margin, seen.max(axis=0) + margin
-    r0, c0 = max(r0, 0), max(c0, 0)
-    r1, c1 = min(r1, spec.height - 1), min(c1, spec.width - 1)
-    full = np.flipud(ros_image(grid))  # back to row 0 = lowest y
-    img = np.flipud(full[r0 : r1 + 1, c0 : c1 + 1])
-    return img, spec.origin_x + c0 * spec.resolution, spec.origin_y + r0 * spec.resolution
+    r0 = c0 = 0
+    if len(seen):
+        (r0, c0), (r1, c1) = np.maximum(seen.min(axis=0) - margin, 0), seen.max(axis=0) + margin
+        img = img[r0 : r1 + 1, c0 : c1 + 1]
+    return np.ascontiguousarray(np.flipud(img)), spec.origin_x + c0 * spec.resolution, \
+        spec.origin_y + r0 * spec.resolution  # fmt: skip
 
 
-def write_ros_map(grid: OccupancyGrid, path: str | Path) -> Path:
-    """``path`` (YAML) and a PGM beside it: the grid as a ROS ``map_server`` map."""
-    import cv2
-    import yaml
-
-    path = Path(path)
-    image, x0, y0 = cropped(grid)
-    pgm = path.with_suffix(".pgm")
-    if not cv2.imwrite(str(pgm), image):
-        raise OSError(f"{pgm}: could not write the image")
-    meta = {"image": pgm.name, "resolution": float(grid.spec.resolution),
-            "origin": [round(float(x0), 4), round(float(y0), 4), 0.0], "negate": 0,
-            "occupied_thresh": 0.65, "free_thresh": 0.196, "mode": "trinary"}  # fmt: skip
-    path.write_text(yaml.safe_dump(meta, sort_keys=False, default_flow_style=None))
-    return path
-
-
-def plot_trajectory(result: SlamResult, path: str | Path, title: str, truth=None) -> Path:
-    """The map, north up, with the trajectory (and ``truth`` (N, 3), if given) drawn over it."""
+def plot_trajectory(result: SlamResult, image, path: str | Path, title: str, truth=None) -> Path:
+    """The map (``map_image``'s triple), north up, with the trajectory (and ``truth`` (N, 3), if
+    given) drawn over it."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -149,7 +120,7 @@ def plot_trajectory(result: SlamResult, path: str | Path, title: str, truth=None
 
     from .figures import save_figure
 
-    image, x0, y0 = cropped(result.grid)
+    image, x0, y0 = image
     res = result.grid.spec.resolution
     h, w = image.shape
     fig, ax = plt.subplots(figsize=(8, 8 * h / max(w, 1) + 0.5))
@@ -169,8 +140,8 @@ def plot_trajectory(result: SlamResult, path: str | Path, title: str, truth=None
     return Path(path)
 
 
-def record(result: SlamResult, scans, path: str | Path, every: int = 10) -> Path:
-    """A Rerun recording of the run: ``map/occupancy`` (static, north up in map metres: y flipped),
+def record(result: SlamResult, image, scans, path: str | Path, every: int = 10) -> Path:
+    """A Rerun recording of the run: ``map/occupancy`` (``map_image``'s triple, static, north up),
     ``map/trajectory``, and on the ``scan`` timeline the pose and every ``every``-th scan's returns."""
     from .record import _rerun
 
@@ -178,7 +149,7 @@ def record(result: SlamResult, scans, path: str | Path, every: int = 10) -> Path
     path = Path(path)
     rec = rr.RecordingStream("fireugv_slam")
     rec.save(path)
-    image, x0, y0 = cropped(result.grid)
+    image, x0, y0 = image
     res = result.grid.spec.resolution
     h = image.shape[0]
 
@@ -217,12 +188,13 @@ def write_outputs(result: SlamResult, log: LaserLog, out: str | Path, summary: d
     """Every file of the module docstring's table into ``out``; returns their paths by name."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    image = map_image(result.grid)
     files = {
         "trajectory": write_tum(out / "trajectory.tum", result.stamps, result.trajectory),
-        "map": write_ros_map(result.grid, out / "map.yaml"),
-        "png": plot_trajectory(result, out / "trajectory.png", f"{Path(log.source).name}: "
+        "map": write_ros_image(image[0], result.grid.spec.resolution, image[1:], out / "map.yaml"),
+        "png": plot_trajectory(result, image, out / "trajectory.png", f"{Path(log.source).name}: "
                                f"{summary['scans']} scans", truth=_anchored(log.truth)),  # fmt: skip
-        "recording": record(result, log.scans, out / "slam.rrd", record_every),
+        "recording": record(result, image, result.scans, out / "slam.rrd", record_every),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     (out / "summary.md").write_text(summary_table(summary) + "\n")

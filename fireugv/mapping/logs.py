@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LogFormatError
-from ..geometry import Pose2, wrap_angle
+from ..geometry import Pose2, relative_pose  # relative_pose: re-exported
 from ..types import LidarScan, OdometryReading
 
 __all__ = [
@@ -72,17 +72,6 @@ _CARMEN_HEADER = (
 _CSV_ODOM = ("stamp", "odom_x", "odom_y", "odom_yaw")
 _CSV_TRUTH = ("true_x", "true_y", "true_yaw")
 _CSV_BEAMS = ("angle_min", "angle_increment", "range_max")
-
-
-# ---------------------------------------------------------------------- poses
-def relative_pose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(..., 3) [m, m, rad] pose ``b`` seen from pose ``a`` (``a^-1 b``), row by row; rows are
-    ``x, y, yaw`` and broadcast (one ``a`` against many ``b``)."""
-    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    d = b[..., :2] - a[..., :2]
-    c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
-    yaw = wrap_angle(np.asarray(b[..., 2] - a[..., 2]))
-    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], yaw], axis=-1)
 
 
 def _odometry_steps(stamps: np.ndarray, odometry: np.ndarray):

@@ -70,19 +70,28 @@ class ScanContext:
         column-wise score, by rings here: a planar scan's sectors hold one return each), computed
         for every shift at once with an FFT along the sectors.
         """
-        if len(stored) == 0:
+        return self.match_spectra(query, *self.spectra(stored))
+
+    def spectra(self, descriptors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """What ``match`` compares of (..., rings, sectors) ``descriptors``, once per stored
+        descriptor: their FFT along the sectors and each ring's norm."""
+        return np.fft.rfft(descriptors, axis=-1), np.linalg.norm(descriptors, axis=-1)
+
+    def match_spectra(self, query: np.ndarray, fs: np.ndarray, norms: np.ndarray):
+        """``match`` against stored descriptors given by their ``spectra``: (n, rings, sectors // 2
+        + 1) ``fs`` and (n, rings) ``norms``."""
+        if len(fs) == 0:
             return np.zeros(0), np.zeros(0)
         fq = np.fft.rfft(query, axis=-1)
-        fs = np.fft.rfft(stored, axis=-1)
         # corr[n, r, k] = sum_s query[r, s] * stored[n, r, s - k]
         corr = np.fft.irfft(fq[None] * np.conj(fs), n=self.sectors, axis=-1)
-        norm = np.linalg.norm(query, axis=-1)[None] * np.linalg.norm(stored, axis=-1)
+        norm = np.linalg.norm(query, axis=-1)[None] * norms
         valid = norm > 0
         cos = np.where(valid[..., None], corr / np.maximum(norm, 1e-9)[..., None], 0.0)
         score = cos.sum(axis=1) / np.maximum(valid.sum(axis=1), 1)[:, None]  # (n, shifts)
         shift = np.argmax(score, axis=1)
         yaw = -shift * (2 * math.pi / self.sectors)
-        return score[np.arange(len(stored)), shift], (yaw + math.pi) % (2 * math.pi) - math.pi
+        return score[np.arange(len(fs)), shift], (yaw + math.pi) % (2 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)
@@ -110,6 +119,12 @@ def _normals(points: np.ndarray, tree: cKDTree, k: int = 6) -> np.ndarray:
     return vecs[:, :, 0]
 
 
+def _line_jacobian(p: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """(k, 3) derivative of each point-to-line residual ``n . (p - q)`` with respect to a
+    correction ``(dx, dy, dyaw)`` applied to the points ``p`` in the target frame, about its origin."""
+    return np.stack([n[:, 0], n[:, 1], p[:, 0] * n[:, 1] - p[:, 1] * n[:, 0]], axis=1)
+
+
 class IcpTarget:
     """A target cloud prepared for ``icp_2d`` once: (m, 2) ``points``, their k-d tree and surface
     normals (a local map that many scans are matched to)."""
@@ -133,8 +148,9 @@ def icp_2d(
     point_std: float = 0.05,
 ) -> IcpMatch:
     """Align (n, 2) ``source`` onto (m, 2) ``target`` (or a prepared ``IcpTarget``) by
-    point-to-line ICP from ``guess`` (the source frame in the target's). The correspondence radius shrinks from ``max_dist`` to
-    ``2 * inlier_m`` over the iterations; residuals weigh by a Cauchy kernel of scale ``inlier_m``.
+    point-to-line ICP from ``guess`` (the source frame in the target's). The correspondence radius
+    shrinks from ``max_dist`` to ``2 * inlier_m`` over the iterations; residuals weigh by a Cauchy
+    kernel of scale ``inlier_m``.
     """
     if len(source) < 10 or len(target) < 10:
         return IcpMatch(guess, 0.0, math.inf, 0, np.zeros((3, 3)))
@@ -150,8 +166,7 @@ def icp_2d(
             break
         p, q, n = moved[ok], target[j[ok]], normals[j[ok]]
         r = np.einsum("ij,ij->i", p - q, n)
-        # d(residual)/d(dx, dy, dyaw) of a correction applied in the target frame about the origin
-        jac = np.stack([n[:, 0], n[:, 1], p[:, 0] * n[:, 1] - p[:, 1] * n[:, 0]], axis=1)
+        jac = _line_jacobian(p, n)
         w = 1.0 / (1.0 + (r / inlier_m) ** 2)
         h = (jac * w[:, None]).T @ jac + 1e-9 * np.eye(3)
         dx = -np.linalg.solve(h, (jac * w[:, None]).T @ r)
@@ -173,12 +188,9 @@ def _score(source, target, tree, normals, pose, inlier_m, point_std) -> IcpMatch
     fit_tgt = float((back[overlap] < inlier_m).mean()) if overlap.any() else 0.0
     p, n = moved[near], normals[j[near]]
     r = np.einsum("ij,ij->i", p - target[j[near]], n)
-    jac = np.stack([n[:, 0], n[:, 1], p[:, 0] * n[:, 1] - p[:, 1] * n[:, 0]], axis=1)
-    # jac is about a correction in the target frame (left); a correction in the pose's own frame
-    # (right) moves the point by the pose's adjoint: J_right = J_left Ad(pose)
-    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-    adjoint = np.array([[c, -s, pose.y], [s, c, -pose.x], [0.0, 0.0, 1.0]])
-    j_right = jac @ adjoint
+    # the Jacobian is about a correction in the target frame (left); a correction in the pose's
+    # own frame (right) moves the point by the pose's adjoint: J_right = J_left Ad(pose)
+    j_right = _line_jacobian(p, n) @ pose.adjoint()
     info = j_right.T @ j_right / point_std**2
     rmse = float(np.sqrt(np.mean(r**2))) if len(r) else math.inf
     return IcpMatch(pose, min(fit_src, fit_tgt), rmse, int(near.sum()), info)

@@ -19,9 +19,8 @@ import cv2
 import numpy as np
 
 from ..errors import LogFormatError
-from ..geometry import Pose2, wrap_angle
+from ..geometry import Pose2, relative_pose, wrap_angle
 from ..grid import GridSpec
-from .logs import relative_pose
 
 _NEIGHBOURS = np.ones((3, 3), np.uint8)
 

@@ -19,7 +19,6 @@ so the fit errs on the loose side as well. ``fireugv slam LOG --fit-noise robot.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -98,5 +97,4 @@ def robot_profile(cfg: MappingConfig, robot: dict | None) -> MappingConfig:
 
 def prior_of(cfg: MappingConfig) -> dict:
     """The ``prior_*`` fields of ``cfg``."""
-    d = dataclasses.asdict(cfg)
-    return {k: d[k] for k in PRIOR_FIELDS}
+    return {k: getattr(cfg, k) for k in PRIOR_FIELDS}

@@ -73,9 +73,16 @@ class PoseGraph:
     edges: list[Edge] = field(default_factory=list)
     odometry: list[Edge] = field(default_factory=list)
     """the odometry edges, the one into node ``i + 1`` at index ``i``"""
+    chain: list[Pose2] = field(default_factory=list)
+    """each node's pose composed along the odometry edges alone (never optimised)"""
+    spread: list[np.ndarray] = field(default_factory=list)
+    """per node ``n``: sum over the odometry edges ``e < n`` of ``Ad(chain[e + 1]) Q_e Ad(...)^T``,
+    ``Q_e`` the edge's covariance: the running sum ``chain_covariance`` reads"""
 
     def add_node(self, pose: Pose2) -> int:
         self.poses.append(pose)
+        self.chain.append(pose)
+        self.spread.append(self.spread[-1].copy() if self.spread else np.zeros((3, 3)))
         return len(self.poses) - 1
 
     def add_edge(self, i: int, j: int, z: Pose2, information: np.ndarray, robust=False) -> Edge:
@@ -86,20 +93,23 @@ class PoseGraph:
     def add_odometry(self, z: Pose2, information: np.ndarray) -> int:
         """A new node at the last one composed with ``z``, joined to it by an odometry edge."""
         k = self.add_node(self.poses[-1].compose(z))
-        self.odometry.append(self.add_edge(k - 1, k, z, information))
+        edge = self.add_edge(k - 1, k, z, information)
+        self.odometry.append(edge)
+        self.chain[k] = self.chain[k - 1].compose(z)
+        adj = self.chain[k].adjoint()
+        self.spread[k] = self.spread[k - 1] + adj @ np.linalg.inv(edge.information) @ adj.T
         return k
 
     def chain_covariance(self, j: int, k: int) -> np.ndarray:
         """(3, 3) covariance of keyframe ``k``'s pose in ``j``'s frame along the odometry edges
         between them (first order, in ``k``'s tangent space): a bound on what the graph knows of
-        their relative pose (loops closed in between only make it smaller)."""
-        cov = np.zeros((3, 3))
-        for e in self.odometry[j:k]:
-            inv = e.z.inverse()
-            c, s = math.cos(inv.yaw), math.sin(inv.yaw)
-            adj = np.array([[c, -s, inv.y], [s, c, -inv.x], [0.0, 0.0, 1.0]])
-            cov = adj @ cov @ adj.T + np.linalg.inv(e.information)
-        return cov
+        their relative pose (loops closed in between only make it smaller).
+
+        Each edge's covariance reaches ``k`` through ``Ad((chain[e + 1]^-1 chain[k])^-1) =
+        Ad(chain[k])^-1 Ad(chain[e + 1])``, so the sum over the edges is a difference of the
+        running sums ``spread``: constant time however long the chain."""
+        back = np.linalg.inv(self.chain[k].adjoint())
+        return back @ (self.spread[k] - self.spread[j]) @ back.T
 
     def mahalanobis(self, j: int, k: int, z: Pose2, cov_z: np.ndarray) -> float:
         """Squared Mahalanobis distance of a measured pose ``z`` of ``k`` in ``j``'s frame (its
@@ -153,6 +163,29 @@ class PoseGraph:
         return graph
 
 
+class Rows:
+    """Rows appended one at a time to arrays that double their capacity: any prefix is a view,
+    so a search over every keyframe so far costs no copy of them."""
+
+    def __init__(self):
+        self.arrays: list[np.ndarray] = []
+        self.n = 0
+
+    def append(self, *row) -> None:
+        row = [np.asarray(v) for v in row]
+        if not self.arrays:
+            self.arrays = [np.empty((16, *v.shape), v.dtype) for v in row]
+        if self.n == len(self.arrays[0]):
+            self.arrays = [np.concatenate([a, np.empty_like(a)]) for a in self.arrays]
+        for a, v in zip(self.arrays, row):
+            a[self.n] = v
+        self.n += 1
+
+    def head(self, m: int) -> list[np.ndarray]:
+        """The first ``m`` rows of each array."""
+        return [a[:m] for a in self.arrays]
+
+
 @dataclass
 class Keyframe:
     """One node's own data: where the front-end put it, its cloud and its place descriptor."""
@@ -179,6 +212,9 @@ class PoseGraphSlam:
     ``optimize_ms`` (time spent in the optimiser).
     """
 
+    STATS = ("loops_found", "loops_accepted", "loops_rejected", "loops_gated", "optimize_ms")
+    """the counters a run reports (``estimators.loop_stats``)"""
+
     def __init__(self, cfg: MappingConfig):
         self.cfg = cfg
         if cfg.graph.front_end not in FRONT_ENDS:
@@ -193,6 +229,7 @@ class PoseGraphSlam:
         g = self.cfg.graph
         self.graph = PoseGraph(g.robust_kernel)
         self.keyframes: list[Keyframe] = []
+        self._places = Rows()  # per keyframe: travel, descriptor spectrum, ring norms
         self._scans: list[tuple[LidarScan, int, Pose2]] = []  # scan, keyframe, pose from it
         self._pending: list[np.ndarray] = []  # front-frame points since the last keyframe
         self._last_front: Pose2 | None = None
@@ -257,6 +294,7 @@ class PoseGraphSlam:
         cloud = voxel_down(p.inverse().transform(np.concatenate(self._pending)), g.cloud_voxel)
         self._pending = []
         kf = Keyframe(p, self._travel, cloud, self.context.describe(cloud), len(self._scans))
+        self._places.append(kf.travel, *self.context.spectra(kf.descriptor))
         if not self.keyframes:
             self.graph.add_node(p)
         else:
@@ -290,8 +328,9 @@ class PoseGraphSlam:
         ``j``'s frame to start ICP from."""
         g = self.cfg.graph
         kf, poses = self.keyframes[k], self.graph.poses
-        travel = np.array([f.travel for f in self.keyframes[:k]])
-        old = np.flatnonzero(kf.travel - travel >= g.min_travel)
+        travel, spectra, norms = self._places.head(k)
+        # travel only grows: the keyframes far enough back along the path are a prefix
+        old = np.arange(int(np.searchsorted(travel, kf.travel - g.min_travel, side="right")))
         if len(old) == 0:
             return []
         out: dict[int, Pose2] = {}
@@ -301,9 +340,7 @@ class PoseGraphSlam:
         near = old[dist <= radius]
         for j in near[np.argsort(dist[dist <= radius])][:3]:
             out[int(j)] = poses[int(j)].between(poses[k])
-        sim, yaw = self.context.match(
-            kf.descriptor, np.stack([self.keyframes[j].descriptor for j in old])
-        )
+        sim, yaw = self.context.match_spectra(kf.descriptor, spectra[: len(old)], norms[: len(old)])
         # a place that looks the same is a candidate only if the graph's own uncertainty allows
         # the robot to be there (a descriptor's centre is good to a metre, its heading to a sector)
         slack = np.diag([1.0, 1.0, (2 * math.pi / self.context.sectors) ** 2])

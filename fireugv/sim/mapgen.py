@@ -137,17 +137,25 @@ def write_ros_map(spec: MapSpec, path: str | Path) -> Path:
     Only the ROS keys are written (no semantic layers), so loading it exercises the defaults:
     spawn and fire zones anywhere in the largest connected free region, unknown pixels as walls.
     """
+    g = spec.grid
+    return write_ros_image(ros_image(spec), g.resolution, (g.origin_x, g.origin_y), path)
+
+
+def write_ros_image(image: np.ndarray, resolution: float, origin, path: str | Path) -> Path:
+    """Write a north-up trinary ROS image (``ROS_OCCUPIED`` / ``ROS_FREE`` / ``ROS_UNKNOWN``) as a
+    ``map_server`` map: ``path`` (YAML, the ROS keys only) and a PGM beside it; ``origin`` [m] is
+    the world position of the image's lower-left pixel corner."""
     import yaml
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    image = path.with_suffix(".pgm")
-    if not cv2.imwrite(str(image), ros_image(spec)):
-        raise OSError(f"{image}: could not write the image")
+    pgm = path.with_suffix(".pgm")
+    if not cv2.imwrite(str(pgm), image):
+        raise OSError(f"{pgm}: could not write the image")
     meta = {
-        "image": image.name,
-        "resolution": spec.grid.resolution,
-        "origin": _Flow([round(spec.grid.origin_x, 3), round(spec.grid.origin_y, 3), 0.0]),
+        "image": pgm.name,
+        "resolution": float(resolution),
+        "origin": _Flow([round(float(origin[0]), 4), round(float(origin[1]), 4), 0.0]),
         "negate": 0,
         "occupied_thresh": 0.65,
         "free_thresh": 0.196,
