@@ -2,12 +2,13 @@
 
     python experiments/searcher.py [--val-episodes 30] [--test-episodes 50] [--out results/searcher]
 
-1. ``val``: ``astar`` (the paper's frontier baseline, the default) and ``astar_viewpoint`` (the
-   camera-viewpoint searcher) on maps/val, with the failure stages of their misses side by side:
-   what to build next is chosen here, never on maps/test.
+1. ``val``: ``astar`` (frontier search, through the door leaves the camera saw where the LiDAR map
+   has no way: the default), ``astar_paper`` (the paper's frontier baseline, LiDAR map only) and
+   ``astar_viewpoint`` (the camera-viewpoint searcher) on maps/val, with the failure stages of
+   their misses side by side: what to build next is chosen here, never on maps/test.
 2. ``fires_val``: ``astar`` with the true fires painted into its heat belief (``astar_fires``)
    and the ``oracle`` on maps/val: search taken out, what approach, doors, carts and spraying lose.
-3. ``test``: ``astar`` and ``astar_viewpoint`` on maps/test (seeds 0..N-1), clear air, the maps' doors
+3. ``test``: ``astar``, ``astar_paper`` and ``astar_viewpoint`` on maps/test (seeds 0..N-1), clear air, the maps' doors
    and carts; and the ``oracle`` on the same episodes for each one's fraction of the ceiling.
 4. ``fires_test``: ``astar_fires`` on the same maps/test episodes (approach, doors, carts and
    spraying against the oracle's).
@@ -35,9 +36,9 @@ def run(val_episodes: int = 30, test_episodes: int = 50, out: str = "results/sea
     cfg = EnvConfig(max_steps=max_steps)
     out = Path(out)
     plan = {
-        "val": (["astar", "astar_viewpoint"], "maps/val", val_episodes),
+        "val": (["astar", "astar_paper", "astar_viewpoint"], "maps/val", val_episodes),
         "fires_val": (["astar_fires", "oracle"], "maps/val", val_episodes),
-        "test": (["astar", "astar_viewpoint", "oracle"], "maps/test", test_episodes),
+        "test": (["astar", "astar_paper", "astar_viewpoint", "oracle"], "maps/test", test_episodes),
         "fires_test": (["astar_fires"], "maps/test", test_episodes),
     }
     report = {}

@@ -464,8 +464,9 @@ def build_parser() -> argparse.ArgumentParser:
                 help="run policies on fixed-seed episodes: paper metrics, tests, table, PNGs")  # fmt: skip
     p.add_argument(
         "--policy", required=True,
-        help="astar (the paper's frontier baseline), astar_viewpoint (the camera-viewpoint "
-             "searcher), random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a "
+        help="astar (frontier search; through the door leaves the camera saw where the LiDAR "
+             "map has no way), astar_paper (the paper's frontier baseline: LiDAR map only), "
+             "astar_viewpoint (the camera-viewpoint searcher), random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a "
              "labelled ground-truth variant: astar_fires (astar with the true fires in its heat "
              "belief) or oracle (true building, fires and pose: the task's ceiling)",
     )  # fmt: skip

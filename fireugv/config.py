@@ -392,6 +392,23 @@ class PerceptionConfig:
     """[-] log-odds of a cell the camera never looked at, in [l_min, 0); at ``l_min`` (the default)
     unseen and seen-clear look the same. Above ``l_min`` the heat grid remembers where the robot has searched: a cell
     looked at once drops to ``l_min``, so the heat crop shows the floor still to be searched"""
+    doors: bool = True
+    """map the door leaves the RGB camera sees (``fireugv.perception.doors``) into the belief's
+    ``passable`` mask: a shut door is wall to the LiDAR, so planners need it to search behind one"""
+    door_hue: tuple[float, float] = (10.0, 40.0)
+    """[deg] door-leaf colour: hue range (the simulator's brown leaves are at 26 deg)"""
+    door_sat_min: float = 0.45
+    """[-] ... saturation above this (walls, floor and carts' shading stay under 0.2; leaves 0.6)"""
+    door_val_max: float = 0.7
+    """[-] ... value below this (flames glow at full value)"""
+    door_range: float = 6.0
+    """[m] door pixels farther than this are not mapped"""
+    door_z: tuple[float, float] = (0.15, 1.9)
+    """[m] door pixels are mapped only between these heights (not the floor, not over a leaf)"""
+    door_frames: int = 2
+    """[-] a cell is a door cell once door pixels landed in it in this many frames"""
+    door_grow: float = 0.1
+    """[m] door cells grow by this, so the LiDAR's hits on the leaf fall in the mask"""
 
 
 VECTOR_SIZES = {"velocity": 2, "prev_action": 5, "time_left": 1}
@@ -874,10 +891,17 @@ class HeuristicConfig:
     closed (blocked) for ``door_retry`` steps and the plan goes elsewhere"""
     door_retry: int = 100
     """[steps] a passage given up on is tried again after this long"""
+    doors: str = "fallback"
+    """frontier search and the door leaves the camera saw (``Belief.passable``): ``fallback`` plans
+    through them (a shut door with unknown space beyond is a frontier, and the robot waits
+    ``door_wait`` steps in front of a shut one) only where the LiDAR map alone has no way to the
+    fire or to any frontier; ``always`` plans through them every time, at ``transient_cost``;
+    ``off`` is the paper's baseline (``heuristic_preset("paper")``)"""
 
 
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
+    "paper": {"doors": "off"},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }

@@ -44,6 +44,7 @@ from .mapping.estimators import draw_scan, make_pose_estimator
 from .mapping.occupancy import OccupancyGrid
 from .observation import ObservationBuilder
 from .perception.detector import make_detector
+from .perception.doors import DoorGrid
 from .perception.heat_grid import HeatGrid
 from .perception.registration import ThermalRegistration
 from .reward import check_reward, episode_end, make_shaping, reached_fire, reward
@@ -102,6 +103,7 @@ class FireUGVEnv(gym.Env):
         self.pose_est = make_pose_estimator(c.mapping)
         self.occupancy = OccupancyGrid(c.mapping)
         self.heat = HeatGrid(c.perception, self.occupancy.spec)
+        self.doors = DoorGrid(c.perception, self.occupancy.spec) if c.perception.doors else None
         self.detector = make_detector(c.perception)
         self.builder = ObservationBuilder(c.observation, self.heat.prior_u8, c.max_steps)
         self._registration = None
@@ -131,6 +133,8 @@ class FireUGVEnv(gym.Env):
         self.pose_est.reset()
         self.occupancy.reset()
         self.heat.reset()
+        if self.doors is not None:
+            self.doors.reset()
         self.builder.reset()
         self.metrics = {"map": self.world.spec.name, "fires": len(self.truth.fires.radius), "extinguished": 0,
                         "collisions": 0, "reached_fire": False, "reached_step": -1, "water_used": 0.0,
@@ -156,8 +160,9 @@ class FireUGVEnv(gym.Env):
 
     def belief(self) -> Belief:
         """The robot's belief grids and pose estimate (for the A* baseline; views, not copies)."""
+        doors = None if self.doors is None else self.doors.mask()
         return Belief(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
-                      self.pose_estimate, self.heat.searched)  # fmt: skip
+                      self.pose_estimate, self.heat.searched, doors)  # fmt: skip
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -193,6 +198,9 @@ class FireUGVEnv(gym.Env):
                 self.last_frames[2], rgb.depth_m, rgb.intrinsics, rgb.extrinsics, self.pose_estimate
             )
             self._searched_now = self.heat.new_searched
+            if self.doors is not None:
+                self.doors.update(rgb.rgb, rgb.depth_m, rgb.intrinsics, rgb.extrinsics,
+                                  self.pose_estimate)  # fmt: skip
         return self.builder.observe(self.belief(), (odom.v, odom.w), truth.step, action)
 
     def _fire_distance(self, index: int):

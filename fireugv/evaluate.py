@@ -42,6 +42,7 @@ log = logging.getLogger(__name__)
 
 HEURISTICS = {  # name -> (HeuristicConfig preset, belief source: fireugv.oracle.SOURCES)
     "astar": ("default", "sensors"),
+    "astar_paper": ("paper", "sensors"),
     "astar_viewpoint": ("viewpoint", "sensors"),
     "astar_fires": ("default", "fires"),
     "oracle": ("oracle", "oracle"),

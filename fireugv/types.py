@@ -136,8 +136,9 @@ class Belief:
     occupancy : (H, W) uint8, 0 free ... 255 occupied, 128 unknown.
     heat : (H, W) uint8, 0 no fire ... 255 surely fire.
     searched : (H, W) bool, cells the camera has looked at (None: not tracked).
-    passable : (H, W) bool, cells blocked now that are known to clear (door leaves, carts): only the
-        labelled oracle (``fireugv.oracle``) knows this; None from the sensors.
+    passable : (H, W) bool, cells that may clear when blocked: from the sensors, where the camera
+        has seen a door leaf (``fireugv.perception.doors``; None with door mapping off); from the
+        labelled oracle (``fireugv.oracle``), the door leaves that move and the carts.
     """
 
     occupancy: np.ndarray

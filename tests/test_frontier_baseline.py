@@ -54,7 +54,7 @@ def test_astar_settles_an_unreachable_goal_without_searching_and_keeps_the_searc
         start = (int(rng.integers(n)), int(rng.integers(n)))  # sometimes on a blocked cell
         target = None if t % 2 else (int(rng.integers(n)), int(rng.integers(n)))
         assert astar(blocked, unknown, start, goal, target) == astar_mod._search(
-            blocked, unknown, start, goal, target, 2.0
+            blocked, np.where(unknown, 2.0, 1.0), start, goal, target
         )
     blocked = np.zeros((640, 640), bool)
     blocked[300:340, 300:340] = True

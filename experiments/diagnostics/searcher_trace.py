@@ -29,6 +29,8 @@ def snapshot(policy, b, env, path: Path) -> None:
     if b.searched is not None:
         img[b.searched & (occ < 90)] = (200, 230, 200)
     img[b.heat >= 150] = (0, 140, 255)
+    if b.passable is not None:
+        img[b.passable] = (40, 90, 150)  # door leaves the camera saw (brown)
     g = getattr(policy, "_grid", None)
     if g is not None and hasattr(policy, "_targets"):
         target = policy._targets(b, g)
@@ -103,7 +105,8 @@ def main() -> None:
             )
             print(
                 f"{i:3d} a={a} pose=({p.x:.1f}, {p.y:.1f}) goal={g} fire={getattr(pol, 'fire', None)} "
-                f"burning={info['burning']} reached={info['reached_fire']} coll={info['collisions']}"
+                f"burning={info['burning']} reached={info['reached_fire']} coll={info['collisions']} "
+                f"waited={getattr(pol, 'waited', '-')} held={len(getattr(pol, 'held', []))}"
             )
         if term or trunc:
             break

@@ -82,12 +82,13 @@ def path_to(
 
 
 def astar(blocked: np.ndarray, unknown: np.ndarray, start, goal_mask: np.ndarray, target=None,
-          unknown_cost: float = 2.0) -> list[tuple[int, int]]:  # fmt: skip
+          unknown_cost: float = 2.0, cost: np.ndarray | None = None) -> list[tuple[int, int]]:  # fmt: skip
     """Shortest 8-connected path from ``start`` to any cell of ``goal_mask``.
 
     With a ``target`` cell the octile distance to it is the heuristic (A*); without, the search is
-    Dijkstra (nearest goal cell by path). Unknown cells cost ``unknown_cost`` per step. Returns the
-    cells from start to goal, or [] when no goal is reachable.
+    Dijkstra (nearest goal cell by path). Unknown cells cost ``unknown_cost`` per step, or each
+    cell what ``cost`` (H, W, every value >= 1) says. Returns the cells from start to goal, or []
+    when no goal is reachable.
 
     Whether one is reachable is settled first, by the 8-connected component of ``start`` among the
     unblocked cells (``cv2.connectedComponents``, milliseconds): the search alone learns it only by
@@ -103,10 +104,12 @@ def astar(blocked: np.ndarray, unknown: np.ndarray, start, goal_mask: np.ndarray
     _, labels = cv2.connectedComponents(free, connectivity=8)
     if not (labels[goal_mask] == labels[start]).any():
         return []
-    return _search(blocked, unknown, start, goal_mask, target, unknown_cost)
+    if cost is None:
+        cost = np.where(unknown, unknown_cost, 1.0)
+    return _search(blocked, cost, start, goal_mask, target)
 
 
-def _search(blocked, unknown, start, goal_mask, target, unknown_cost) -> list[tuple[int, int]]:
+def _search(blocked, cost, start, goal_mask, target) -> list[tuple[int, int]]:
     """``astar``'s search proper: A* (Dijkstra without a target) over the grid."""
     h, w = blocked.shape
     tr, tc = target if target is not None else (0, 0)
@@ -117,7 +120,6 @@ def _search(blocked, unknown, start, goal_mask, target, unknown_cost) -> list[tu
         dr, dc = abs(r - tr), abs(c - tc)
         return max(dr, dc) + (SQRT2 - 1.0) * min(dr, dc)
 
-    cost = np.where(unknown, unknown_cost, 1.0)
     g = np.full((h, w), np.inf)
     parent = -np.ones((h, w), dtype=np.int64)
     sr, sc = start

@@ -15,6 +15,12 @@ cropping), each step:
    most: then that fire is taken for out and its leftover heat is no goal); else turn toward the
    farthest point of the path (within 2.5 m of it) that a straight line reaches through the
    inflated grid, or drive forward when facing it; after a collision, turn away first.
+
+Doors (``HeuristicConfig.doors``, ``off`` in the ``paper`` preset): a shut door is wall to the LiDAR,
+so where the belief marks door leaves the camera has seen (``Belief.passable``), their blocked
+cells are passable at ``transient_cost`` and a door with unknown space behind it is a frontier
+too. In front of a shut one on its path the robot waits (IDLE) for ``door_wait`` steps; then that
+door counts as wall for ``door_retry`` steps and the plan goes elsewhere.
 """
 
 from __future__ import annotations
@@ -25,10 +31,19 @@ import cv2
 import numpy as np
 
 from ..config import HeuristicConfig, heuristic_preset
+from ..errors import ConfigError
 from ..geometry import wrap_angle
 from ..grid import GridSpec, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
+
+DOOR_MODES = ("off", "fallback", "always")
+"""``HeuristicConfig.doors``: how the frontier search uses the door leaves the camera saw"""
+DOOR_HOLD_GROW = 0.2
+"""[m] a door waited on in vain: the leaf cells ahead, grown by this, count as wall while it is held"""
+DOOR_STANDOFF = 1.2
+"""[m] path length short of a shut door's leaf where the robot waits: out of a hinge leaf's swing
+(leaves are 0.8-1.1 m wide; a door does not swing onto the robot, and waits for it instead)"""
 
 
 class FrontierBaseline:
@@ -38,6 +53,8 @@ class FrontierBaseline:
 
     def __init__(self, cfg: HeuristicConfig | None = None):
         self.cfg = cfg or heuristic_preset("default")
+        if self.cfg.doors not in DOOR_MODES:
+            raise ConfigError(f"heuristic.doors: {self.cfg.doors!r}, expected one of {', '.join(DOOR_MODES)}")
         self.reset()
 
     def reset(self) -> None:
@@ -55,6 +72,9 @@ class FrontierBaseline:
         self.spray_target: tuple[float, float] | None = None
         self.spray_steps = 0
         self.put_out: list[tuple[float, float]] = []  # fires taken for out (``spray_patience``)
+        self.held_until = None  # per belief cell: the step until which its door counts as wall
+        self.waited = 0  # steps waited in a row in front of a shut door
+        self._doors = None  # this plan's door cells on the planning grid
 
     def act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
@@ -82,6 +102,9 @@ class FrontierBaseline:
             self._plan(belief, fire)
         if fire is not None and d <= c.spray_reach + 0.6:
             self.path = [fire]  # the last stretch: straight at it
+        leaf = self._shut_door_ahead(belief)
+        if leaf is not None:  # wait out of the leaf's swing (a hinge door cannot open onto it)
+            return self._wait_at_door(belief, leaf)
         return self._follow(pose, belief)
 
     # ------------------------------------------------------------------ pieces
@@ -130,8 +153,9 @@ class FrontierBaseline:
         """k: the coarse planning grid's cells are k x k blocks of ``b.spec``'s."""
         return max(1, int(round(self.cfg.plan_cell / b.spec.resolution)))
 
-    def planning_grid(self, b: Belief) -> tuple[np.ndarray, np.ndarray, GridSpec]:
-        """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec."""
+    def planning_grid(self, b: Belief, doors: bool = False) -> tuple[np.ndarray, np.ndarray, GridSpec]:
+        """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec; with
+        ``doors``, the door leaves the camera saw are not blocked (``_door_cells``, ``_soft``)."""
         c, s = self.cfg, b.spec
         k = self._block(b)
         spec = s.coarsened(k)
@@ -140,9 +164,16 @@ class FrontierBaseline:
         if self.bumps:
             rc, inside = spec.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
             blocked[rc[inside, 0], rc[inside, 1]] = True
+        self._doors = self._door_cells(b, blocked) if doors else np.zeros_like(blocked)
+        blocked &= ~self._doors
         r = int(math.ceil(c.inflate / spec.resolution))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
+        # a door's leaf and its inflation are passable at a cost, so a path keeps off a leaf
+        # that stands open where there is room (and goes through a shut one where there is none)
+        self._soft = None
+        if self._doors.any():
+            self._soft = cv2.dilate(self._doors.astype(np.uint8), disk).astype(bool) & ~inflated
         # the robot may stand inside the inflation (closer to a wall than its radius says, from map
         # noise): free its own cell and the raw-free ring around it so a path out exists
         (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
@@ -150,11 +181,40 @@ class FrontierBaseline:
         inflated[r0:r1, c0:c1] = blocked[r0:r1, c0:c1]
         return inflated, unknown, spec
 
+    def _door_cells(self, b: Belief, blocked: np.ndarray) -> np.ndarray:
+        """Planning cells blocked now where the camera saw a door leaf, less the doors given up
+        on (all False with ``doors`` off or no door mask in the belief)."""
+        if self.cfg.doors == "off" or b.passable is None:
+            return np.zeros_like(blocked)
+        if self.held_until is None or self.held_until.shape != b.passable.shape:
+            self.held_until = np.zeros(b.passable.shape, np.int64)
+        return blocked & block_any(b.passable & (self.held_until <= self.t), self._block(b))
+
     def _plan(self, b: Belief, fire) -> None:
+        """Plan on the LiDAR map; where that finds no way (to the fire, or to any frontier: the
+        doors were shut when the LiDAR looked) and ``doors`` is on, plan again through the door
+        leaves the camera saw, and with a fire out of reach even so, search on through them."""
         self.age = 0
-        blocked, unknown, spec = self.planning_grid(b)
+        doors = self.cfg.doors != "off" and b.passable is not None and bool(b.passable.any())
+        if self.cfg.doors == "always" and doors:
+            self._plan_on(b, fire, doors=True)
+        else:
+            self._plan_on(b, fire, doors=False)
+            if self.path or not doors:
+                return
+            self._plan_on(b, fire, doors=True)
+        if not self.path and fire is not None:
+            self._plan_on(b, None, doors=True)
+
+    def _plan_on(self, b: Belief, fire, doors: bool) -> None:
+        blocked, unknown, spec = self.planning_grid(b, doors)
+        door = self._doors
         (sr, sc), inside = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
         blocked[sr, sc] = False  # the robot's own cell is free, whatever the inflation says
+        cost = None
+        if self._soft is not None:
+            cost = np.where(unknown, self.cfg.unknown_cost, 1.0)
+            cost[self._soft] = self.cfg.transient_cost
         if fire is not None:
             goal = np.zeros_like(blocked)
             (gr, gc), _ = spec.world_to_cell(np.array(fire))
@@ -163,7 +223,7 @@ class FrontierBaseline:
             goal = ((yy - gr) ** 2 + (xx - gc) ** 2 <= reach**2) & ~blocked
             target = (gr, gc)
         else:
-            known_free = ~blocked & ~unknown
+            known_free = ~blocked & ~unknown & ~door
             near_unknown = cv2.dilate(unknown.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(
                 bool
             )
@@ -172,13 +232,14 @@ class FrontierBaseline:
                 False  # not where it stands
             )
             frontier |= self._unsearched(b, known_free, spec, (sr, sc))
+            frontier |= self._doors_to_unknown(door, near_unknown)
             goal, target = frontier, None
             kept = self._committed_goal(b, frontier, spec)
             if kept is not None:  # the same frontier as before, while it still is one
                 goal = np.zeros_like(frontier)
                 goal[kept] = True
                 target = kept
-        cells = astar(blocked, unknown, (int(sr), int(sc)), goal, target, self.cfg.unknown_cost)
+        cells = astar(blocked, unknown, (int(sr), int(sc)), goal, target, self.cfg.unknown_cost, cost)
         self.goal = (
             fire
             if fire is not None
@@ -187,6 +248,16 @@ class FrontierBaseline:
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
         self._sight_grid = (blocked, spec)  # what the path was planned around, for ``_in_sight``
+
+    @staticmethod
+    def _doors_to_unknown(door: np.ndarray, near_unknown: np.ndarray) -> np.ndarray:
+        """The door cells of every door (8-connected group of them) with unknown space beside it:
+        a shut door with the room behind it never seen is where to search next."""
+        if not (door & near_unknown).any():
+            return np.zeros_like(door)
+        _, labels = cv2.connectedComponents(door.astype(np.uint8), connectivity=8)
+        open_to = np.unique(labels[door & near_unknown])
+        return np.isin(labels, open_to[open_to > 0])
 
     def _unsearched(self, b: Belief, known_free: np.ndarray, spec: GridSpec, robot) -> np.ndarray:
         """Known-free planning cells the camera has not looked at, specks and the robot's own
@@ -230,7 +301,11 @@ class FrontierBaseline:
             return False
         pts = np.array(self.path[:4])
         rc, inside = b.spec.world_to_cell(pts)
-        return bool((b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any())
+        rc = rc[inside]
+        hit = b.occupancy[rc[:, 0], rc[:, 1]] >= self.cfg.occupied_u8
+        if self._doors is not None and self._doors.any():  # a shut door it plans through
+            hit &= ~b.passable[rc[:, 0], rc[:, 1]]
+        return bool(hit.any())
 
     def _follow(self, pose, belief: Belief) -> int:
         c = self.cfg
@@ -256,6 +331,8 @@ class FrontierBaseline:
             self._moving = False
             return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
         if self._front_blocked(belief):  # safety: never drive into what the LiDAR shows ahead
+            if self._door_ahead(belief):
+                return self._wait_at_door(belief)
             # turn one way until the front is clear (alternating sides livelocks at a wall's end)
             self._moving = False
             self.path = []
@@ -267,7 +344,64 @@ class FrontierBaseline:
             return int(Action.TURN_LEFT if self.escape > 0 else Action.TURN_RIGHT)
         self.escape, self.escape_steps = 0, 0
         self._moving = True
+        self.waited = 0
         return int(Action.FORWARD)
+
+    def _door_ahead(self, b: Belief) -> bool:
+        """The front is blocked by door leaf cells the path goes through, and by nothing else."""
+        if self._doors is None or not self._doors.any() or not self.path or self.bumps_ahead(b):
+            return False
+        cells = self._front_cells(b)
+        occupied = cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
+        if not b.passable[occupied[:, 0], occupied[:, 1]].all():
+            return False
+        _, spec = self._sight_grid
+        rc, inside = spec.world_to_cell(np.array(self.path[:8]))
+        return bool(self._doors[rc[inside, 0], rc[inside, 1]].any())
+
+    def _shut_door_ahead(self, b: Belief) -> np.ndarray | None:
+        """(k, 2) belief cells of the shut door leaf the path reaches within ``DOOR_STANDOFF`` of
+        path length (occupied cells of the door mask within 0.3 m of that path point), else None."""
+        if self._doors is None or not self._doors.any() or not self.path:
+            return None
+        pts = np.array(self.path)
+        along = np.cumsum(np.hypot(*np.diff(np.vstack([[b.pose.x, b.pose.y], pts]), axis=0).T))
+        pts = pts[along <= DOOR_STANDOFF]
+        if not len(pts):
+            return None
+        rc, inside = b.spec.world_to_cell(pts)
+        rc = rc[inside]
+        shut = b.passable[rc[:, 0], rc[:, 1]] & (b.occupancy[rc[:, 0], rc[:, 1]] >= self.cfg.occupied_u8)
+        if not shut.any():
+            return None
+        x, y = pts[inside][int(np.argmax(shut))]
+        n = int(round(0.3 / b.spec.resolution))
+        (r, c), _ = b.spec.world_to_cell(np.array([x, y]))
+        r0, c0 = max(r - n, 0), max(c - n, 0)
+        win = b.passable[r0 : r + n + 1, c0 : c + n + 1] & (
+            b.occupancy[r0 : r + n + 1, c0 : c + n + 1] >= self.cfg.occupied_u8
+        )
+        return np.argwhere(win) + (r0, c0)
+
+    def _wait_at_door(self, b: Belief, leaf: np.ndarray | None = None) -> int:
+        """IDLE in front of a shut door (``leaf``: its cells, else the occupied ones ahead) for
+        ``door_wait`` steps; then the leaf counts as wall for ``door_retry`` steps and the plan goes
+        elsewhere (a leaf standing open, or a door that stays shut)."""
+        self._moving = False
+        self.escape, self.escape_steps = 0, 0
+        if leaf is None:
+            cells = self._front_cells(b)
+            leaf = cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
+        self.waited += 1
+        if self.waited > self.cfg.door_wait:
+            hold = np.zeros(b.passable.shape, np.uint8)
+            hold[leaf[:, 0], leaf[:, 1]] = 1
+            r = max(1, int(round(DOOR_HOLD_GROW / b.spec.resolution)))
+            hold = cv2.dilate(hold, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
+            self.held_until[hold > 0] = self.t + self.cfg.door_retry
+            self.waited, self.path = 0, []
+            return int(Action.TURN_LEFT)
+        return int(Action.IDLE)
 
     def _in_sight(self, pose):
         """The farthest point of the path, within ``sight`` metres along it, that a straight line
@@ -290,21 +424,33 @@ class FrontierBaseline:
         clear = np.flatnonzero(~hit.reshape(len(pts), n).any(axis=1))
         return tuple(pts[clear[-1]]) if len(clear) else None
 
-    def _front_blocked(self, b: Belief, ahead: float = 0.45, half_width: float = 0.27) -> bool:
-        """True if an occupied cell lies in the robot's swept path over the next ``ahead`` metres."""
-        p = b.pose
-        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + ahead, b.spec.resolution / 2),
-                             np.arange(-half_width, half_width + 1e-9, b.spec.resolution / 2))  # fmt: skip
+    FRONT_AHEAD, FRONT_HALF_WIDTH = 0.45, 0.27  # [m] the swept path ``_front_blocked`` checks
+
+    def _front_cells(self, b: Belief) -> np.ndarray:
+        """(k, 2) rows and columns of ``b.spec`` cells in the robot's swept path over the next
+        ``FRONT_AHEAD`` metres (from its front edge)."""
+        p, res = b.pose, b.spec.resolution
+        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + self.FRONT_AHEAD, res / 2),
+                             np.arange(-self.FRONT_HALF_WIDTH, self.FRONT_HALF_WIDTH + 1e-9, res / 2))  # fmt: skip
         c, s = math.cos(p.yaw), math.sin(p.yaw)
         pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
         rc, inside = b.spec.world_to_cell(pts)
-        if (b.occupancy[rc[inside, 0], rc[inside, 1]] >= self.cfg.occupied_u8).any():
-            return True
-        for bx, by, _ in self.bumps:  # felt obstacles count too
+        return rc[inside]
+
+    def bumps_ahead(self, b: Belief) -> bool:
+        """A felt obstacle (``bumps``) lies in the robot's swept path ahead."""
+        p = b.pose
+        c, s = math.cos(p.yaw), math.sin(p.yaw)
+        for bx, by, _ in self.bumps:
             dx, dy = bx - p.x, by - p.y
             fwd, lat = c * dx + s * dy, -s * dx + c * dy
-            if 0.0 < fwd < 0.26 + ahead and abs(lat) < half_width:
+            if 0.0 < fwd < 0.26 + self.FRONT_AHEAD and abs(lat) < self.FRONT_HALF_WIDTH:
                 return True
         return False
 
-
+    def _front_blocked(self, b: Belief) -> bool:
+        """True if an occupied cell (or a felt obstacle) lies in the robot's swept path ahead."""
+        rc = self._front_cells(b)
+        if (b.occupancy[rc[:, 0], rc[:, 1]] >= self.cfg.occupied_u8).any():
+            return True
+        return self.bumps_ahead(b)

@@ -1,0 +1,146 @@
+"""Door leaves from the camera (``fireugv.perception.doors``) and the frontier baseline's use of
+them: a room whose door was shut whenever the LiDAR looked is searched through that door."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fireugv.agent.frontier_baseline import DOOR_STANDOFF, FrontierBaseline
+from fireugv.config import CameraConfig, PerceptionConfig, heuristic_preset
+from fireugv.geometry import Pose2
+from fireugv.grid import GridSpec
+from fireugv.perception.doors import DoorGrid, door_pixels
+from fireugv.sim.sensors import RgbdCamera
+from fireugv.types import Action, Belief
+
+DOOR_RGB = (120, 77, 44)  # the simulator's leaf colour, shaded (hue 26 deg, saturation 0.63)
+WALL_RGB, FLOOR_RGB = (150, 146, 138), (110, 105, 98)
+FLAME_RGB = (255, 200, 40)
+
+
+def test_door_pixels_are_the_leaf_colour_only():
+    img = np.array([[DOOR_RGB, WALL_RGB, FLOOR_RGB, FLAME_RGB, (30, 28, 26)]], np.uint8)
+    assert door_pixels(img, PerceptionConfig()).tolist() == [[True, False, False, False, False]]
+
+
+def frame(door_cols=slice(32, 48)):
+    """A 64 x 48 frame: wall everywhere, a door leaf in ``door_cols``, all 2 m deep."""
+    cam = RgbdCamera(CameraConfig()).cam
+    rgb = np.empty((48, 64, 3), np.uint8)
+    rgb[:] = WALL_RGB
+    rgb[:, door_cols] = DOOR_RGB
+    return rgb, np.full((48, 64), 2.0, np.float32), cam.K, cam.T_robot_cam
+
+
+@pytest.mark.parametrize("yaw", [0.0, math.pi / 2])
+def test_a_leaf_seen_in_two_frames_is_mapped_where_it_stands(yaw):
+    spec = GridSpec(-5.0, -5.0, 0.05, 200, 200)
+    grid = DoorGrid(PerceptionConfig(), spec)
+    rgb, depth, K, T = frame()
+    pose = Pose2(0.0, 0.0, yaw)
+    assert grid.update(rgb, depth, K, T, pose) == 0 and not grid.mask().any()  # one frame: not yet
+    assert grid.update(rgb, depth, K, T, pose) > 0
+    rows, cols = np.nonzero(grid.mask())
+    xy = spec.cell_to_world(np.stack([rows, cols], 1))
+    ahead = xy @ np.array([math.cos(yaw), math.sin(yaw)])
+    side = xy @ np.array([-math.sin(yaw), math.cos(yaw)])
+    assert 1.9 < ahead.min() and ahead.max() < 2.7, "2 m deep (the camera ahead of the centre)"
+    assert -1.1 < side.min() < -0.5 and side.max() < 0.15, "the leaf's columns: right of centre"
+    grid.reset()
+    assert not grid.mask().any()
+
+
+def test_no_door_cells_from_walls_flames_or_far_leaves():
+    spec = GridSpec(-5.0, -5.0, 0.05, 200, 200)
+    grid = DoorGrid(PerceptionConfig(), spec)
+    rgb, depth, K, T = frame(slice(0, 0))  # no leaf
+    rgb[:, 10:20] = FLAME_RGB
+    for _ in range(3):
+        grid.update(rgb, depth, K, T, Pose2())
+    assert not grid.mask().any()
+    rgb, depth, K, T = frame()
+    depth[:] = PerceptionConfig().door_range + 1.0
+    for _ in range(3):
+        grid.update(rgb, depth, K, T, Pose2())
+    assert not grid.mask().any()
+
+
+def test_the_env_belief_carries_the_door_mask_only_with_door_mapping_on():
+    import dataclasses
+
+    from fireugv.config import EnvConfig
+    from fireugv.env import FireUGVEnv
+
+    cfg = EnvConfig(max_steps=5)
+    env = FireUGVEnv(maps="maps/val/twin_halls_a.yaml", config=cfg)
+    env.reset(seed=0)
+    b = env.belief()
+    assert b.passable is not None and b.passable.shape == b.occupancy.shape
+    off = dataclasses.replace(cfg, perception=dataclasses.replace(cfg.perception, doors=False))
+    env2 = FireUGVEnv(maps="maps/val/twin_halls_a.yaml", config=off)
+    env2.reset(seed=0)
+    assert env2.belief().passable is None
+    env.close(), env2.close()
+
+
+SPEC = GridSpec(-6.0, -6.0, 0.05, 240, 240)
+
+
+def closed_room(door_open: bool = False):
+    """A 4 x 3 m room mapped all round, searched everywhere; its east wall has a 1 m door at
+    x = 2, y in [-0.5, 0.5] (shut unless ``door_open``) with unknown space behind; the door mask
+    holds the leaf's cells."""
+    occ = np.full(SPEC.shape, 128, np.uint8)
+    xs, ys = SPEC.cell_centers()
+    X, Y = np.meshgrid(xs, ys)
+    room = (np.abs(X) < 2.0) & (np.abs(Y) < 1.5)
+    wall = (np.abs(X) < 2.1) & (np.abs(Y) < 1.6) & ~room
+    occ[room], occ[wall] = 0, 255
+    leaf = (X > 2.0) & (X < 2.1) & (np.abs(Y) < 0.5)
+    if door_open:
+        occ[leaf] = 0
+        occ[(X >= 2.1) & (X < 4.0) & (np.abs(Y) < 1.5)] = 0  # the room behind, seen through it
+    return Belief(occ, np.zeros(SPEC.shape, np.uint8), SPEC, Pose2(-1.0, 0.0, 0.0), room.copy(),
+                  leaf.copy())  # fmt: skip
+
+
+def test_the_paper_baseline_sees_a_closed_room_the_door_aware_one_plans_through_its_door():
+    b = closed_room()
+    paper = FrontierBaseline(heuristic_preset("paper"))
+    paper.act(None, b)
+    assert not paper.path and paper.goal is None, "no frontier, no door: nowhere to go"
+    pol = FrontierBaseline(heuristic_preset("default"))
+    pol.act(None, b)
+    assert pol.path, "a plan to the door"
+    assert pol.goal is not None and 1.7 < pol.goal[0] < 2.2 and abs(pol.goal[1]) < 0.5
+
+
+def test_it_waits_out_of_the_swing_then_gives_the_door_up_and_retries_it():
+    b = closed_room()
+    cfg = heuristic_preset("default")
+    pol = FrontierBaseline(cfg)
+    x = 2.0 - DOOR_STANDOFF + 0.3  # within the stand-off of the leaf, facing it
+    at = Belief(b.occupancy, b.heat, b.spec, Pose2(x, 0.0, 0.0), b.searched, b.passable)
+    acts = [pol.act(None, at) for _ in range(cfg.door_wait)]
+    assert acts == [Action.IDLE] * cfg.door_wait, "waits for the door"
+    for _ in range(3):
+        pol.act(None, at)
+    assert pol.waited == 0 and (pol.held_until > pol.t).any(), "given up on: held as wall"
+    assert not pol.path, "nowhere else to go while it is held"
+    pol.t += cfg.door_retry + 1
+    assert pol.act(None, at) == Action.IDLE, "tried again after door_retry"
+
+
+def test_when_the_door_opens_it_drives_through():
+    pol = FrontierBaseline(heuristic_preset("default"))
+    shut = closed_room()
+    at = Belief(shut.occupancy, shut.heat, shut.spec, Pose2(1.2, 0.0, 0.0), shut.searched, shut.passable)
+    assert pol.act(None, at) == Action.IDLE
+    opened = closed_room(door_open=True)
+    at = Belief(opened.occupancy, opened.heat, opened.spec, Pose2(1.2, 0.0, 0.0), opened.searched,
+                opened.passable)  # fmt: skip
+    assert pol.act(None, at) == Action.FORWARD
+    assert pol.goal is not None and pol.goal[0] > 2.0, "the frontier behind the door"
