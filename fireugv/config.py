@@ -812,8 +812,19 @@ class HeuristicConfig:
     spray_reach: float = 0.75
     """[m] spray when the fire's nearest hot cell (its near surface) is this close to the robot
     centre: the robot's edge then within 0.5 m of the fire (navigation success), the nozzle in reach"""
-    spray_cone: float = math.radians(30)
-    """[rad] spray only when the fire is within this bearing (else turn toward it)"""
+    fire_choice: str = "nearest"
+    """which fire in the heat belief is the goal: ``nearest``, the peak of the hot cells nearest the
+    robot, or ``hottest``, the hottest cell anywhere (the paper preset: saturated cells of two
+    fires, or of a fire and a false detection, take turns at being it)"""
+    spray_distance: str = "surface"
+    """what ``spray_reach`` is measured to: ``surface``, the fire's hot cell nearest the robot, or
+    ``hottest``, its hottest cell (the paper preset; a painted or all-round-seen fire's hottest
+    cell is its middle, which its solid base keeps out of reach)"""
+    spray_cone: float = math.radians(15)
+    """[rad] spray only when the fire is within this bearing (else turn toward it): 15 deg keeps it
+    in the mist's 30 deg half-angle through the pose estimate's heading error and from the nozzle
+    0.25 m ahead of the centre the bearing is measured from (the paper preset: 30 deg, where a
+    fire 0.8 m off at 29 deg in the belief was 39 deg off in truth and got no water)"""
     spray_aim: float = math.radians(15)
     """[rad] viewpoint searcher: while spraying, turn back toward the fire's centre once it is off
     by more than this (the cone is 30 deg each side of the nozzle, 0.25 m ahead of the centre this
@@ -901,7 +912,8 @@ class HeuristicConfig:
 
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
-    "paper": {"doors": "off"},
+    "paper": {"doors": "off", "fire_choice": "hottest", "spray_distance": "hottest",
+              "spray_cone": math.radians(30)},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }

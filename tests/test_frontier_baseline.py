@@ -106,11 +106,37 @@ def test_takes_a_fire_for_out_after_its_spray_patience_and_goes_for_the_next():
     never = FrontierBaseline(HeuristicConfig(spray_patience=0))
     assert {never.act(None, b) for _ in range(40)} == {Action.SPRAY}
     # a fire that moves on (another hottest cell beyond 0.3 m) starts its own count
-    pol = FrontierBaseline(HeuristicConfig(spray_patience=5))
+    pol = FrontierBaseline(HeuristicConfig(spray_patience=5, spray_cone=math.radians(30)))
     first = belief(Pose2(0, 0, 0), fire=(0.55, -0.25))
     assert [pol.act(None, first) for _ in range(4)] == [Action.SPRAY] * 4
     other = belief(Pose2(0, 0, 0), fire=(0.55, 0.25))
     assert [pol.act(None, other) for _ in range(5)] == [Action.SPRAY] * 5
+
+
+def test_aims_within_its_spray_cone_measures_reach_to_the_near_surface_and_picks_the_nearest_fire():
+    """The default sprays a fire only within 15 deg (the mist's 30 deg from the nozzle, through the
+    pose's heading error), measures reach to the blob's nearest hot cell (a fire's base keeps the
+    robot off its middle), and goes for the nearest of two saturated fires; the paper preset
+    sprays at 25 deg, drives on at a wide fire's edge, and takes the first saturated cell."""
+    from fireugv.config import heuristic_preset
+    from fireugv.oracle import paint_fires
+
+    default, paper = heuristic_preset("default"), heuristic_preset("paper")
+    side = belief(Pose2(0, 0, 0), fire=(0.6, 0.28))  # 25 deg left, in reach
+    assert FrontierBaseline(default).act(None, side) == Action.TURN_LEFT
+    assert FrontierBaseline(paper).act(None, side) == Action.SPRAY
+    wide = belief(Pose2(0, 0, 0))
+    paint_fires(wide.heat, SPEC, np.array([[0.95, 0.05]]), np.array([0.35]))  # middle hottest
+    assert FrontierBaseline(default).act(None, wide) == Action.SPRAY, "near surface 0.65 m: in reach"
+    assert FrontierBaseline(paper).act(None, wide) == Action.FORWARD, "middle 0.95 m: drives on"
+    two = belief(Pose2(0, 0, 0))
+    paint_fires(two.heat, SPEC, np.array([[3.0, -4.0], [3.0, 1.0]]), np.array([0.3, 0.3]))
+    pol = FrontierBaseline(default)
+    pol.act(None, two)
+    assert math.dist(pol.goal, (3.0, 1.0)) < 0.2, "the nearer fire"
+    pol = FrontierBaseline(paper)
+    pol.act(None, two)
+    assert math.dist(pol.goal, (3.0, -4.0)) < 0.2, "the first saturated cell (lowest row)"
 
 
 def test_heads_for_a_far_fire_and_never_drives_into_a_wall_ahead():

@@ -37,13 +37,20 @@ from ..grid import GridSpec, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
 
+FIRE_AHEAD = 0.3
+"""[m] on the last stretch to a fire (``spray_distance: surface``) the front check looks this far
+past the robot's edge, not ``FRONT_AHEAD``: it stops 0.3 m from the fire's base, within
+``spray_reach`` of its near surface, where the full check stopped it 0.45 m off, just out of it"""
+NEAR_SURFACE_RADIUS = 0.5
+"""[m] hot cells this close to the hottest one are the same fire (``spray_distance: surface``)"""
 DOOR_MODES = ("off", "fallback", "always")
 """``HeuristicConfig.doors``: how the frontier search uses the door leaves the camera saw"""
 DOOR_HOLD_GROW = 0.2
 """[m] a door waited on in vain: the leaf cells ahead, grown by this, count as wall while it is held"""
-DOOR_STANDOFF = 1.2
+DOOR_STANDOFF = 1.6
 """[m] path length short of a shut door's leaf where the robot waits: out of a hinge leaf's swing
-(leaves are 0.8-1.1 m wide; a door does not swing onto the robot, and waits for it instead)"""
+(leaves are 0.8-1.1 m wide, the robot's radius 0.25 m; a door does not swing onto the robot, it
+waits for it instead)"""
 
 
 class FrontierBaseline:
@@ -55,6 +62,10 @@ class FrontierBaseline:
         self.cfg = cfg or heuristic_preset("default")
         if self.cfg.doors not in DOOR_MODES:
             raise ConfigError(f"heuristic.doors: {self.cfg.doors!r}, expected one of {', '.join(DOOR_MODES)}")
+        if self.cfg.fire_choice not in ("nearest", "hottest"):
+            raise ConfigError(f"heuristic.fire_choice: {self.cfg.fire_choice!r}, expected nearest or hottest")
+        if self.cfg.spray_distance not in ("surface", "hottest"):
+            raise ConfigError(f"heuristic.spray_distance: {self.cfg.spray_distance!r}, expected surface or hottest")
         self.reset()
 
     def reset(self) -> None:
@@ -80,7 +91,8 @@ class FrontierBaseline:
         c, pose = self.cfg, belief.pose
         fire = self._hottest(belief)
         if fire is not None:
-            d = math.hypot(fire[0] - pose.x, fire[1] - pose.y)
+            near = self._near_surface(belief, fire) if c.spray_distance == "surface" else fire
+            d = math.hypot(near[0] - pose.x, near[1] - pose.y)
             bearing = wrap_angle(math.atan2(fire[1] - pose.y, fire[0] - pose.x) - pose.yaw)
             if d <= c.spray_reach:
                 if abs(bearing) <= c.spray_cone:
@@ -100,8 +112,11 @@ class FrontierBaseline:
         self.age += 1
         if not self.path or goal_moved or self.age >= c.replan_every or self._blocked(belief):
             self._plan(belief, fire)
+        self._front_ahead = self.FRONT_AHEAD
         if fire is not None and d <= c.spray_reach + 0.6:
             self.path = [fire]  # the last stretch: straight at it
+            if c.spray_distance == "surface":  # up to the fire's base, into spraying reach
+                self._front_ahead = FIRE_AHEAD
         leaf = self._shut_door_ahead(belief)
         if leaf is not None:  # wait out of the leaf's swing (a hinge door cannot open onto it)
             return self._wait_at_door(belief, leaf)
@@ -119,7 +134,36 @@ class FrontierBaseline:
         if heat.flat[idx] < self.cfg.heat_threshold:
             return None
         rc = np.array(np.unravel_index(idx, heat.shape))
+        if self.cfg.fire_choice == "nearest":
+            rc = self._nearest_fire(b, heat)
         return tuple(b.spec.cell_to_world(rc))
+
+    def _nearest_fire(self, b: Belief, heat: np.ndarray) -> np.ndarray:
+        """(row, col) of the hottest cell within ``NEAR_SURFACE_RADIUS`` of the hot cell nearest the
+        robot: the nearest fire's peak (hot cells of equal heat elsewhere do not take turns)."""
+        s = b.spec
+        rr, cc = np.nonzero(heat >= self.cfg.heat_threshold)
+        xy = s.cell_to_world(np.stack([rr, cc], axis=1))
+        k = int(np.argmin(np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y)))
+        r = int(math.ceil(NEAR_SURFACE_RADIUS / s.resolution))
+        r0, c0 = max(rr[k] - r, 0), max(cc[k] - r, 0)
+        win = heat[r0 : rr[k] + r + 1, c0 : cc[k] + r + 1]
+        j = np.unravel_index(int(np.argmax(win)), win.shape)
+        return np.array([j[0] + r0, j[1] + c0])
+
+    def _near_surface(self, b: Belief, fire: tuple[float, float]) -> tuple[float, float]:
+        """The hot cell (over ``heat_threshold``) of ``fire``'s blob nearest the robot: the fire's
+        near surface, which a fire's solid base keeps the robot's centre from ever being as close
+        to as to the hottest cell (its middle, for a fire seen all round)."""
+        s, r = b.spec, int(math.ceil(NEAR_SURFACE_RADIUS / b.spec.resolution))
+        (fr, fc), _ = s.world_to_cell(np.array(fire))
+        r0, c0 = max(fr - r, 0), max(fc - r, 0)
+        rr, cc = np.nonzero(b.heat[r0 : fr + r + 1, c0 : fc + r + 1] >= self.cfg.heat_threshold)
+        if not len(rr):
+            return fire
+        xy = s.cell_to_world(np.stack([rr + r0, cc + c0], axis=1))
+        k = int(np.argmin(np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y)))
+        return float(xy[k, 0]), float(xy[k, 1])
 
     def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
         """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
@@ -425,12 +469,13 @@ class FrontierBaseline:
         return tuple(pts[clear[-1]]) if len(clear) else None
 
     FRONT_AHEAD, FRONT_HALF_WIDTH = 0.45, 0.27  # [m] the swept path ``_front_blocked`` checks
+    _front_ahead = FRONT_AHEAD  # this step's length of it
 
     def _front_cells(self, b: Belief) -> np.ndarray:
         """(k, 2) rows and columns of ``b.spec`` cells in the robot's swept path over the next
-        ``FRONT_AHEAD`` metres (from its front edge)."""
+        ``FRONT_AHEAD`` metres (from its front edge; ``FIRE_AHEAD`` on the last stretch to a fire)."""
         p, res = b.pose, b.spec.resolution
-        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + self.FRONT_AHEAD, res / 2),
+        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + self._front_ahead, res / 2),
                              np.arange(-self.FRONT_HALF_WIDTH, self.FRONT_HALF_WIDTH + 1e-9, res / 2))  # fmt: skip
         c, s = math.cos(p.yaw), math.sin(p.yaw)
         pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
@@ -444,7 +489,7 @@ class FrontierBaseline:
         for bx, by, _ in self.bumps:
             dx, dy = bx - p.x, by - p.y
             fwd, lat = c * dx + s * dy, -s * dx + c * dy
-            if 0.0 < fwd < 0.26 + self.FRONT_AHEAD and abs(lat) < self.FRONT_HALF_WIDTH:
+            if 0.0 < fwd < 0.26 + self._front_ahead and abs(lat) < self.FRONT_HALF_WIDTH:
                 return True
         return False
 
