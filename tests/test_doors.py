@@ -144,3 +144,27 @@ def test_when_the_door_opens_it_drives_through():
                 opened.passable)  # fmt: skip
     assert pol.act(None, at) == Action.FORWARD
     assert pol.goal is not None and pol.goal[0] > 2.0, "the frontier behind the door"
+
+
+def test_a_door_leaf_it_spins_in_front_of_is_held_as_wall_a_wall_is_not():
+    """In a door's swing the leaf waits for the robot and the robot turns in front of it: the leaf
+    cells in its path are held as wall (the plan then leads out); a wall ahead, or the paper
+    preset, holds nothing."""
+    from fireugv.agent.frontier_baseline import SWING_SPINS
+
+    b = closed_room()
+    at = Belief(b.occupancy, b.heat, b.spec, Pose2(1.5, 0.0, 0.0), b.searched, b.passable)
+    pol = FrontierBaseline(heuristic_preset("default"))
+    pol.act(None, at)
+    assert pol._hold_leaf_ahead(at)
+    held = pol.held_until > pol.t
+    xy = SPEC.cell_to_world(np.argwhere(held))
+    assert len(xy) and (np.abs(xy[:, 0] - 2.05) < 0.3).all() and (np.abs(xy[:, 1]) < 0.6).all(), (
+        "the leaf's cells in its path, grown a little"
+    )
+    wall = Belief(b.occupancy, b.heat, b.spec, Pose2(0.0, 1.0, math.pi / 2), b.searched, b.passable)
+    assert not pol._hold_leaf_ahead(wall), "the north wall is no door"
+    paper = FrontierBaseline(heuristic_preset("paper"))
+    paper.act(None, at)
+    assert not paper._hold_leaf_ahead(at)
+    assert SWING_SPINS > 12, "more than the escape's half turn each way"

@@ -41,6 +41,10 @@ FIRE_AHEAD = 0.3
 """[m] on the last stretch to a fire (``spray_distance: surface``) the front check looks this far
 past the robot's edge, not ``FRONT_AHEAD``: it stops 0.3 m from the fire's base, within
 ``spray_reach`` of its near surface, where the full check stopped it 0.45 m off, just out of it"""
+SWING_SPINS = 16
+"""[steps] escape turns without three steps forward in between, with a door leaf in the way: the
+robot stands in the leaf's swing (the door waits for it, it for the door); the leaf is held as
+wall so the plan leads out"""
 NEAR_SURFACE_RADIUS = 0.5
 """[m] hot cells this close to the hottest one are the same fire (``spray_distance: surface``)"""
 DOOR_MODES = ("off", "fallback", "always")
@@ -85,9 +89,17 @@ class FrontierBaseline:
         self.put_out: list[tuple[float, float]] = []  # fires taken for out (``spray_patience``)
         self.held_until = None  # per belief cell: the step until which its door counts as wall
         self.waited = 0  # steps waited in a row in front of a shut door
+        self.spins = 0  # escape turns since the robot last drove three steps in a row
+        self.forward_run = 0
         self._doors = None  # this plan's door cells on the planning grid
 
     def act(self, obs, belief: Belief) -> int:
+        a = self._act(obs, belief)
+        if a != Action.FORWARD:
+            self.forward_run = 0
+        return a
+
+    def _act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
         fire = self._hottest(belief)
         if fire is not None:
@@ -98,7 +110,7 @@ class FrontierBaseline:
                 if abs(bearing) <= c.spray_cone:
                     if not self._sprayed_enough(fire):
                         return int(Action.SPRAY)
-                    return self.act(obs, belief)  # that fire is out: on to the next goal
+                    return self._act(obs, belief)  # that fire is out: on to the next goal
                 return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
         self.t += 1
         self._track_stuck(pose)
@@ -380,6 +392,9 @@ class FrontierBaseline:
             # turn one way until the front is clear (alternating sides livelocks at a wall's end)
             self._moving = False
             self.path = []
+            self.spins += 1
+            if self.spins > SWING_SPINS and self._hold_leaf_ahead(belief):
+                self.spins = 0  # in a door's swing: that leaf is wall a while, the plan leads out
             if not self.escape:
                 self.escape = 1 if bearing >= 0 else -1
             self.escape_steps += 1
@@ -389,6 +404,9 @@ class FrontierBaseline:
         self.escape, self.escape_steps = 0, 0
         self._moving = True
         self.waited = 0
+        self.forward_run += 1
+        if self.forward_run >= 3:
+            self.spins = 0
         return int(Action.FORWARD)
 
     def _door_ahead(self, b: Belief) -> bool:
@@ -427,6 +445,29 @@ class FrontierBaseline:
         )
         return np.argwhere(win) + (r0, c0)
 
+    def _hold_leaf_ahead(self, b: Belief) -> bool:
+        """Hold the door-leaf cells in the swept path ahead as wall (``doors`` on and some there)."""
+        if self.cfg.doors == "off" or b.passable is None:
+            return False
+        cells = self._front_cells(b)
+        leaf = cells[(b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8)
+                     & b.passable[cells[:, 0], cells[:, 1]]]  # fmt: skip
+        if not len(leaf):
+            return False
+        if self.held_until is None or self.held_until.shape != b.passable.shape:
+            self.held_until = np.zeros(b.passable.shape, np.int64)
+        self._hold(b, leaf)
+        return True
+
+    def _hold(self, b: Belief, leaf: np.ndarray) -> None:
+        """The door cells ``leaf`` (k, 2), grown by ``DOOR_HOLD_GROW``, count as wall for
+        ``door_retry`` steps."""
+        hold = np.zeros(b.passable.shape, np.uint8)
+        hold[leaf[:, 0], leaf[:, 1]] = 1
+        r = max(1, int(round(DOOR_HOLD_GROW / b.spec.resolution)))
+        hold = cv2.dilate(hold, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
+        self.held_until[hold > 0] = self.t + self.cfg.door_retry
+
     def _wait_at_door(self, b: Belief, leaf: np.ndarray | None = None) -> int:
         """IDLE in front of a shut door (``leaf``: its cells, else the occupied ones ahead) for
         ``door_wait`` steps; then the leaf counts as wall for ``door_retry`` steps and the plan goes
@@ -438,11 +479,7 @@ class FrontierBaseline:
             leaf = cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
         self.waited += 1
         if self.waited > self.cfg.door_wait:
-            hold = np.zeros(b.passable.shape, np.uint8)
-            hold[leaf[:, 0], leaf[:, 1]] = 1
-            r = max(1, int(round(DOOR_HOLD_GROW / b.spec.resolution)))
-            hold = cv2.dilate(hold, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
-            self.held_until[hold > 0] = self.t + self.cfg.door_retry
+            self._hold(b, leaf)
             self.waited, self.path = 0, []
             return int(Action.TURN_LEFT)
         return int(Action.IDLE)
