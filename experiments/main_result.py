@@ -24,7 +24,7 @@ by ``keep_runs.py`` (see ``experiments/README.md`` for the commands):
 
 Every evaluation is kept under ``--out/main/<name>/`` (``fireugv evaluate``'s results.json, md and
 PNGs) with ``inputs.json`` (the policies' SHA-256, maps, episodes, seed, env config); a rerun reuses
-one whose inputs are unchanged. Writes ``--out/main.json`` (keys ``dqn``, ``astar``, one per ablation,
+one whose inputs are unchanged. Writes ``--out/main.json`` (keys ``dqn``, ``astar``, ``astar_paper``, one per ablation,
 ``robustness``, ``tests``, ``meta``; each policy entry in ``results.json``'s form),
 ``--out/main/tables.md`` and ``--out/main/learning_curves.png``, and splices the tables into
 ``--out/README.md`` (the report) between its ``main_result.py: tables`` markers. Only runs that reached their budget
@@ -292,6 +292,7 @@ def main() -> int:
     report: dict = {"meta": {"maps": args.maps, "episodes": args.episodes, "seed": 0, "grid": args.grid,
                              "paper": PAPER, "targets": TARGETS}}  # fmt: skip
     astar_eps = astar("map_default", env)
+    paper_eps = astar_in("astar_paper_map_default", env, "astar_paper")
     viewpoint_eps = astar_in("astar_viewpoint_map_default", env, "astar_viewpoint")
     oracle_eps = astar_in("oracle_map_default", env, "oracle")
     per_seed, dqn_eps = {}, []
@@ -304,6 +305,7 @@ def main() -> int:
                                                       "tests_vs_astar": compare(by[str(best)], astar_eps)}  # fmt: skip
     report["dqn"] = summarize_per_map(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
     report["astar"] = summarize_per_map(astar_eps)
+    report["astar_paper"] = summarize_per_map(paper_eps)
     report["astar_viewpoint"] = summarize_per_map(viewpoint_eps)
     report["oracle"] = summarize_per_map(oracle_eps)
     report["tests"] = {"dqn_vs_astar": compare(dqn_eps, astar_eps)}
@@ -311,7 +313,8 @@ def main() -> int:
              row(f"DQN+PER, {len(seeds)} seed{'s' * (len(seeds) > 1)} pooled", report["dqn"])]  # fmt: skip
     for seed, r in per_seed.items():
         lines.append(row(f"DQN+PER seed {seed} ({r['steps']:,} steps)", r))
-    lines += [row("A* baseline: frontier search (`astar`)", report["astar"]),
+    lines += [row("A* searcher: frontier search, doors, spraying (`astar`)", report["astar"]),
+              row("A* baseline as the paper describes it (`astar_paper`)", report["astar_paper"]),
               row("viewpoint searcher (`astar_viewpoint`)", report["astar_viewpoint"]),
               row("oracle: true map, fires and pose (the ceiling)", report["oracle"]),
               paper_row("paper: DQN+PER", PAPER["dqn"]),

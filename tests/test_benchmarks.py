@@ -161,7 +161,8 @@ def test_bench_searcher_runs_small(tmp_path):
     for p in bench_searcher.POLICIES:
         r = res["policies"][p]
         assert r["steps"] == 6 and r["act_ms_p99"] >= r["act_ms_median"] >= 0.0
-    assert res["policies"]["astar"]["speed_vs_astar"] == 1.0
+    assert res["policies"]["astar_paper"]["speed_vs_astar_paper"] == 1.0
+    assert res["policies"]["astar"]["speed_vs_astar_paper"] > 0.0
     assert "| astar_viewpoint | 6 |" in bench_searcher.table(res)
 
 
