@@ -248,12 +248,12 @@ def test_demo_agreement_compares_with_astar_on_replay_and_fresh_states(tmp_path,
                        "--episodes", "1", "--replay-sample", "20", "--astar", "spray_patience=0,sight=0",
                        "--json", str(tmp_path / "a.json")])  # fmt: skip
     fresh, rep = out["fresh"], out["replay"]
-    assert fresh["states"] == 30  # one A* episode of the tiny env's 30 steps (no fire put out)
+    assert 0 < fresh["states"] <= 30  # one A* episode: the tiny env's 30 steps, or fewer if put out
     assert rep["states"] == 20  # every transition of an all-demonstration run is one
     for r in (fresh, rep):
         assert sum(map(sum, r["confusion"])) == r["states"] and 0.0 <= r["agreement"] <= 1.0
     saved = json.loads((tmp_path / "a.json").read_text())
-    assert saved["fresh"]["states"] == 30
+    assert saved["fresh"]["states"] == fresh["states"]
     assert saved["astar"]["spray_patience"] == 0 and saved["astar"]["sight"] == 0.0
 
     # behaviour cloning: A* states collected with the wide view, cloned from them and from the replay
