@@ -49,6 +49,8 @@ NEAR_SURFACE_RADIUS = 0.5
 """[m] hot cells this close to the hottest one are the same fire (``spray_distance: surface``)"""
 DOOR_MODES = ("off", "fallback", "always")
 """``HeuristicConfig.doors``: how the frontier search uses the door leaves the camera saw"""
+CHOICES = {"doors": DOOR_MODES, "fire_choice": ("nearest", "hottest"), "spray_distance": ("surface", "hottest")}
+"""the string fields of ``HeuristicConfig`` this policy reads, and their values"""
 DOOR_HOLD_GROW = 0.2
 """[m] a door waited on in vain: the leaf cells ahead, grown by this, count as wall while it is held"""
 DOOR_STANDOFF = 1.6
@@ -64,12 +66,9 @@ class FrontierBaseline:
 
     def __init__(self, cfg: HeuristicConfig | None = None):
         self.cfg = cfg or heuristic_preset("default")
-        if self.cfg.doors not in DOOR_MODES:
-            raise ConfigError(f"heuristic.doors: {self.cfg.doors!r}, expected one of {', '.join(DOOR_MODES)}")
-        if self.cfg.fire_choice not in ("nearest", "hottest"):
-            raise ConfigError(f"heuristic.fire_choice: {self.cfg.fire_choice!r}, expected nearest or hottest")
-        if self.cfg.spray_distance not in ("surface", "hottest"):
-            raise ConfigError(f"heuristic.spray_distance: {self.cfg.spray_distance!r}, expected surface or hottest")
+        for name, allowed in CHOICES.items():
+            if getattr(self.cfg, name) not in allowed:
+                raise ConfigError(f"heuristic.{name}: {getattr(self.cfg, name)!r}, expected one of {', '.join(allowed)}")
         self.reset()
 
     def reset(self) -> None:
@@ -150,32 +149,39 @@ class FrontierBaseline:
             rc = self._nearest_fire(b, heat)
         return tuple(b.spec.cell_to_world(rc))
 
+    def _near_window(self, b: Belief, rc) -> tuple[slice, slice]:
+        """The window of cells within ``NEAR_SURFACE_RADIUS`` of cell ``rc`` (one fire's blob)."""
+        r = int(math.ceil(NEAR_SURFACE_RADIUS / b.spec.resolution))
+        return slice(max(rc[0] - r, 0), rc[0] + r + 1), slice(max(rc[1] - r, 0), rc[1] + r + 1)
+
+    def _nearest_hot(self, b: Belief, heat: np.ndarray, window=(slice(None), slice(None))):
+        """(row, col) of the hot cell (over ``heat_threshold``) of ``heat[window]`` nearest the
+        robot, or None if none is."""
+        rr, cc = np.nonzero(heat[window] >= self.cfg.heat_threshold)
+        if not len(rr):
+            return None
+        rc = np.stack([rr + (window[0].start or 0), cc + (window[1].start or 0)], axis=1)
+        xy = b.spec.cell_to_world(rc)
+        return rc[int(np.argmin(np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y)))]
+
     def _nearest_fire(self, b: Belief, heat: np.ndarray) -> np.ndarray:
         """(row, col) of the hottest cell within ``NEAR_SURFACE_RADIUS`` of the hot cell nearest the
         robot: the nearest fire's peak (hot cells of equal heat elsewhere do not take turns)."""
-        s = b.spec
-        rr, cc = np.nonzero(heat >= self.cfg.heat_threshold)
-        xy = s.cell_to_world(np.stack([rr, cc], axis=1))
-        k = int(np.argmin(np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y)))
-        r = int(math.ceil(NEAR_SURFACE_RADIUS / s.resolution))
-        r0, c0 = max(rr[k] - r, 0), max(cc[k] - r, 0)
-        win = heat[r0 : rr[k] + r + 1, c0 : cc[k] + r + 1]
+        rows, cols = self._near_window(b, self._nearest_hot(b, heat))
+        win = heat[rows, cols]
         j = np.unravel_index(int(np.argmax(win)), win.shape)
-        return np.array([j[0] + r0, j[1] + c0])
+        return np.array([j[0] + rows.start, j[1] + cols.start])
 
     def _near_surface(self, b: Belief, fire: tuple[float, float]) -> tuple[float, float]:
         """The hot cell (over ``heat_threshold``) of ``fire``'s blob nearest the robot: the fire's
         near surface, which a fire's solid base keeps the robot's centre from ever being as close
         to as to the hottest cell (its middle, for a fire seen all round)."""
-        s, r = b.spec, int(math.ceil(NEAR_SURFACE_RADIUS / b.spec.resolution))
-        (fr, fc), _ = s.world_to_cell(np.array(fire))
-        r0, c0 = max(fr - r, 0), max(fc - r, 0)
-        rr, cc = np.nonzero(b.heat[r0 : fr + r + 1, c0 : fc + r + 1] >= self.cfg.heat_threshold)
-        if not len(rr):
+        (fr, fc), _ = b.spec.world_to_cell(np.array(fire))
+        rc = self._nearest_hot(b, b.heat, self._near_window(b, (fr, fc)))
+        if rc is None:
             return fire
-        xy = s.cell_to_world(np.stack([rr + r0, cc + c0], axis=1))
-        k = int(np.argmin(np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y)))
-        return float(xy[k, 0]), float(xy[k, 1])
+        x, y = b.spec.cell_to_world(rc)
+        return float(x), float(y)
 
     def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
         """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
@@ -242,9 +248,13 @@ class FrontierBaseline:
         on (all False with ``doors`` off or no door mask in the belief)."""
         if self.cfg.doors == "off" or b.passable is None:
             return np.zeros_like(blocked)
+        return blocked & block_any(b.passable & (self._held(b) <= self.t), self._block(b))
+
+    def _held(self, b: Belief) -> np.ndarray:
+        """``held_until`` over ``b.spec`` (made, or made again for a new grid, with nothing held)."""
         if self.held_until is None or self.held_until.shape != b.passable.shape:
             self.held_until = np.zeros(b.passable.shape, np.int64)
-        return blocked & block_any(b.passable & (self.held_until <= self.t), self._block(b))
+        return self.held_until
 
     def _plan(self, b: Belief, fire) -> None:
         """Plan on the LiDAR map; where that finds no way (to the fire, or to any frontier: the
@@ -413,8 +423,7 @@ class FrontierBaseline:
         """The front is blocked by door leaf cells the path goes through, and by nothing else."""
         if self._doors is None or not self._doors.any() or not self.path or self.bumps_ahead(b):
             return False
-        cells = self._front_cells(b)
-        occupied = cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
+        occupied = self._occupied_ahead(b)
         if not b.passable[occupied[:, 0], occupied[:, 1]].all():
             return False
         _, spec = self._sight_grid
@@ -449,15 +458,17 @@ class FrontierBaseline:
         """Hold the door-leaf cells in the swept path ahead as wall (``doors`` on and some there)."""
         if self.cfg.doors == "off" or b.passable is None:
             return False
-        cells = self._front_cells(b)
-        leaf = cells[(b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8)
-                     & b.passable[cells[:, 0], cells[:, 1]]]  # fmt: skip
+        leaf = self._occupied_ahead(b)
+        leaf = leaf[b.passable[leaf[:, 0], leaf[:, 1]]]
         if not len(leaf):
             return False
-        if self.held_until is None or self.held_until.shape != b.passable.shape:
-            self.held_until = np.zeros(b.passable.shape, np.int64)
         self._hold(b, leaf)
         return True
+
+    def _occupied_ahead(self, b: Belief) -> np.ndarray:
+        """(k, 2) the occupied cells among ``_front_cells``."""
+        cells = self._front_cells(b)
+        return cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
 
     def _hold(self, b: Belief, leaf: np.ndarray) -> None:
         """The door cells ``leaf`` (k, 2), grown by ``DOOR_HOLD_GROW``, count as wall for
@@ -466,7 +477,7 @@ class FrontierBaseline:
         hold[leaf[:, 0], leaf[:, 1]] = 1
         r = max(1, int(round(DOOR_HOLD_GROW / b.spec.resolution)))
         hold = cv2.dilate(hold, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
-        self.held_until[hold > 0] = self.t + self.cfg.door_retry
+        self._held(b)[hold > 0] = self.t + self.cfg.door_retry
 
     def _wait_at_door(self, b: Belief, leaf: np.ndarray | None = None) -> int:
         """IDLE in front of a shut door (``leaf``: its cells, else the occupied ones ahead) for
@@ -475,8 +486,7 @@ class FrontierBaseline:
         self._moving = False
         self.escape, self.escape_steps = 0, 0
         if leaf is None:
-            cells = self._front_cells(b)
-            leaf = cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
+            leaf = self._occupied_ahead(b)
         self.waited += 1
         if self.waited > self.cfg.door_wait:
             self._hold(b, leaf)
@@ -532,7 +542,4 @@ class FrontierBaseline:
 
     def _front_blocked(self, b: Belief) -> bool:
         """True if an occupied cell (or a felt obstacle) lies in the robot's swept path ahead."""
-        rc = self._front_cells(b)
-        if (b.occupancy[rc[:, 0], rc[:, 1]] >= self.cfg.occupied_u8).any():
-            return True
-        return self.bumps_ahead(b)
+        return bool(len(self._occupied_ahead(b))) or self.bumps_ahead(b)

@@ -19,14 +19,13 @@ no door is.
 
 from __future__ import annotations
 
-import math
-
 import cv2
 import numpy as np
 
 from ..config import PerceptionConfig
 from ..geometry import Pose2
 from ..grid import GridSpec
+from .projection import camera_to_map
 
 
 def door_pixels(rgb: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
@@ -60,23 +59,25 @@ class DoorGrid:
             return 0
         d = depth_m[v, u].astype(np.float64)
         cam = np.stack([(u + 0.5 - K[0, 2]) / K[0, 0] * d, (v + 0.5 - K[1, 2]) / K[1, 1] * d, d], 1)
-        robot = cam @ T_robot_cam[:3, :3].T + T_robot_cam[:3, 3]
-        keep = (robot[:, 2] >= c.door_z[0]) & (robot[:, 2] <= c.door_z[1])
+        x, y, z = camera_to_map(cam, T_robot_cam, pose)
+        keep = (z >= c.door_z[0]) & (z <= c.door_z[1])
         if not keep.any():
             return 0
-        cs, sn = math.cos(pose.yaw), math.sin(pose.yaw)
-        x = pose.x + cs * robot[keep, 0] - sn * robot[keep, 1]
-        y = pose.y + sn * robot[keep, 0] + cs * robot[keep, 1]
-        cells, inside = self.spec.flat_cells(x, y)
+        cells, _ = self.spec.flat_cells(x[keep], y[keep])
         cells = np.unique(cells)  # one vote per cell per frame
         flat = self.frames.reshape(-1)
         was = flat[cells] >= c.door_frames
         flat[cells] = np.minimum(flat[cells].astype(np.int32) + 1, 255).astype(np.uint8)
         new = cells[~was & (flat[cells] >= c.door_frames)]
-        if len(new):
-            seed = np.zeros(self.spec.shape, np.uint8)
-            seed.reshape(-1)[new] = 1
-            self._mask |= cv2.dilate(seed, self._grow).astype(bool)
+        if len(new):  # grown in the new cells' bounding box only (margin: the grow radius)
+            rows, cols = np.divmod(new, self.spec.width)
+            g = self._grow.shape[0] // 2
+            r0, c0 = max(rows.min() - g, 0), max(cols.min() - g, 0)
+            r1, c1 = rows.max() + g + 1, cols.max() + g + 1
+            seed = np.zeros((r1 - r0, c1 - c0), np.uint8)
+            seed[rows - r0, cols - c0] = 1
+            grown = cv2.dilate(seed, self._grow).astype(bool)
+            self._mask[r0:r1, c0:c1] |= grown[: self.spec.height - r0, : self.spec.width - c0]
         return int(len(new))
 
     def mask(self) -> np.ndarray:

@@ -20,6 +20,7 @@ import numpy as np
 from ..config import PerceptionConfig
 from ..geometry import Pose2
 from ..grid import GridSpec
+from .projection import camera_to_map
 
 
 class HeatGrid:
@@ -62,15 +63,13 @@ class HeatGrid:
             self._rays = (key, (u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1])
         _, xn, yn = self._rays
         cam = np.stack([xn * depth_m, yn * depth_m, depth_m], axis=-1)
-        robot = cam @ T_robot_cam[:3, :3].T + T_robot_cam[:3, 3]
+        x, y, z = camera_to_map(cam, T_robot_cam, pose)
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        x = pose.x + c * robot[..., 0] - s * robot[..., 1]
-        y = pose.y + s * robot[..., 0] + c * robot[..., 1]
         eye = (
             pose.x + c * T_robot_cam[0, 3] - s * T_robot_cam[1, 3],
             pose.y + s * T_robot_cam[0, 3] + c * T_robot_cam[1, 3],
         )
-        return x, y, robot[..., 2], np.array(eye)
+        return x, y, z, np.array(eye)
 
     def update(
         self,
