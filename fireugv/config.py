@@ -581,11 +581,13 @@ def _coerce(current: Any, value: Any, where: str) -> Any:
     return value
 
 
-def load_config(path: str | Path, base: Any | None = None, _seen: tuple[Path, ...] = ()) -> Any:
+def load_config(path: str | Path, base: Any | None = None, _seen: tuple[Path, ...] = (),
+                skip: tuple[str, ...] = ()) -> Any:  # fmt: skip
     """Read a YAML preset and apply it to ``base`` (default ``SimConfig()``).
 
     A preset may name another one as ``base: other.yaml`` (relative to its own folder): that one is
-    applied first, then this one's fields on top.
+    applied first, then this one's fields on top. Top-level keys in ``skip`` are read by the caller
+    (``yaml_key``), not fields of ``base``.
     """
     import yaml
 
@@ -598,14 +600,25 @@ def load_config(path: str | Path, base: Any | None = None, _seen: tuple[Path, ..
         except yaml.YAMLError as e:
             raise ConfigError(f"{path}: not valid YAML ({e})") from None
     cfg = base if base is not None else SimConfig()
+    if isinstance(data, dict):
+        data = {k: v for k, v in data.items() if k not in skip}
     if isinstance(data, dict) and "base" in data:
         parent = path.parent / str(data.pop("base"))
         if parent.resolve() in _seen:
             raise ConfigError(f"{path}: base {parent} includes itself")
         if not parent.is_file():
             raise ConfigError(f"{path}.base: {parent}: file not found")
-        cfg = load_config(parent, cfg, (*_seen, path.resolve()))
+        cfg = load_config(parent, cfg, (*_seen, path.resolve()), skip)
     return override(cfg, data, str(path))
+
+
+def yaml_key(path: str | Path, key: str, default: Any = None) -> Any:
+    """The top-level ``key`` of a YAML file (``default`` when the file does not set it)."""
+    import yaml
+
+    with Path(path).open() as fh:
+        data = yaml.safe_load(fh) or {}
+    return data.get(key, default) if isinstance(data, dict) else default
 
 
 def to_dict(cfg: Any) -> dict[str, Any]:
@@ -801,6 +814,12 @@ class HeuristicConfig:
     """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
     inflate: float = 0.25
     """[m] occupied cells grow by this (the robot radius)"""
+    clearance: float = 0.0
+    """[m] frontier A*: planning cells closer than this to an obstacle cost more, rising from
+    nothing at ``clearance`` to ``clearance_cost`` at ``inflate`` (a costmap's inflation decay), so
+    paths keep to the middle of doorways and corridors (0 = off)"""
+    clearance_cost: float = 2.0
+    """[-] the extra cost per cell at ``inflate`` from an obstacle (``clearance``)"""
     occupied_u8: int = 170
     """[-] occupancy value from which a cell is an obstacle"""
     free_u8: int = 90

@@ -106,19 +106,30 @@ def check_maps(maps, what: str = "--maps", robot_radius: float = 0.25) -> list[P
 
 
 def heuristic_file(path: str):
-    """``HeuristicConfig`` from a YAML of its fields (the defaults for the rest); a clear error
-    names the file and field."""
+    """``HeuristicConfig`` from a YAML of its fields (the defaults for the rest; a top-level
+    ``belief:`` names its belief source, ``belief_source``); a clear error names the file and field."""
     from .config import HeuristicConfig, load_config
+    from .oracle import SOURCES
 
     try:
-        return load_config(path, HeuristicConfig())
+        source = belief_source(path)
+        if source not in SOURCES:
+            raise ValueError(f"belief: {source!r}, expected one of {', '.join(SOURCES)}")
+        return load_config(path, HeuristicConfig(), skip=("belief",))
     except Exception as e:
         raise FireUGVError(f"--policy {path}: {e}") from e
 
 
 def belief_source(name: str) -> str:
-    """What policy ``name``'s belief is made from (``fireugv.oracle.SOURCES``)."""
-    return HEURISTICS[name][1] if name in HEURISTICS else "sensors"
+    """What policy ``name``'s belief is made from (``fireugv.oracle.SOURCES``): the preset's, a
+    HeuristicConfig YAML's ``belief:`` key, else ``sensors``."""
+    from .config import yaml_key
+
+    if name in HEURISTICS:
+        return HEURISTICS[name][1]
+    if Path(name).suffix in (".yaml", ".yml") and Path(name).is_file():
+        return str(yaml_key(name, "belief", "sensors"))
+    return "sensors"
 
 
 def policy_config(name: str) -> dict | None:

@@ -118,26 +118,54 @@ def test_the_paper_baseline_sees_a_closed_room_the_door_aware_one_plans_through_
     assert pol.goal is not None and 1.7 < pol.goal[0] < 2.2 and abs(pol.goal[1]) < 0.5
 
 
-def test_it_waits_out_of_the_swing_then_gives_the_door_up_and_retries_it():
+def test_it_waits_out_of_the_swing_gives_the_door_up_and_with_no_other_way_waits_again():
     b = closed_room()
     cfg = heuristic_preset("default")
     pol = FrontierBaseline(cfg)
-    x = 2.0 - DOOR_STANDOFF + 0.3  # within the stand-off of the leaf, facing it
+    x = 2.0 - DOOR_STANDOFF + 0.3  # within the stand-off of the leaf, facing it, out of its swing
     at = Belief(b.occupancy, b.heat, b.spec, Pose2(x, 0.0, 0.0), b.searched, b.passable)
     acts = [pol.act(None, at) for _ in range(cfg.door_wait)]
     assert acts == [Action.IDLE] * cfg.door_wait, "waits for the door"
-    for _ in range(3):
-        pol.act(None, at)
-    assert pol.waited == 0 and (pol.held_until > pol.t).any(), "given up on: held as wall"
-    assert not pol.path, "nowhere else to go while it is held"
+    assert pol.act(None, at) == Action.TURN_LEFT and (pol.held_until > pol.t).any(), "given up on"
+    assert pol.act(None, at) == Action.IDLE, "shut in: nowhere else to go, so it waits again"
+    assert not (pol.held_until > pol.t).any() and pol.path, "the hold dropped, the door planned"
+
+
+def test_a_held_door_is_planned_through_again_after_door_retry():
+    b = closed_room()
+    cfg = heuristic_preset("default")
+    pol = FrontierBaseline(cfg)
+    k = pol._block(b)
+    everywhere = np.ones((SPEC.shape[0] // k, SPEC.shape[1] // k), bool)  # blocked planning cells
+    before = pol._door_cells(b, everywhere)
+    pol._hold(b, np.argwhere(b.passable))
+    held = pol._door_cells(b, everywhere)
     pol.t += cfg.door_retry + 1
-    assert pol.act(None, at) == Action.IDLE, "tried again after door_retry"
+    again = pol._door_cells(b, everywhere)
+    assert before.any() and not held.any() and np.array_equal(again, before)
+
+
+def test_it_backs_out_of_a_shut_leafs_swing_before_waiting():
+    """0.5 m from the shut leaf (inside a hinge leaf's swing) it does not wait there: its path
+    leads to floor SWING_CLEAR + 0.1 m from the leaf, and there it waits."""
+    from fireugv.agent.frontier_baseline import SWING_CLEAR
+
+    b = closed_room()
+    pol = FrontierBaseline(heuristic_preset("default"))
+    at = Belief(b.occupancy, b.heat, b.spec, Pose2(1.5, 0.0, math.pi), b.searched, b.passable)
+    assert pol.act(None, at) != Action.IDLE
+    leaf = SPEC.cell_to_world(np.argwhere(b.passable))
+    end = np.array(pol.path[-1])
+    assert np.hypot(*(leaf - end).T).min() >= SWING_CLEAR, "the path ends out of the swing"
+    there = Belief(b.occupancy, b.heat, b.spec, Pose2(float(end[0]), float(end[1]), 0.0),
+                   b.searched, b.passable)  # fmt: skip
+    assert FrontierBaseline(heuristic_preset("default")).act(None, there) == Action.IDLE
 
 
 def test_when_the_door_opens_it_drives_through():
     pol = FrontierBaseline(heuristic_preset("default"))
     shut = closed_room()
-    at = Belief(shut.occupancy, shut.heat, shut.spec, Pose2(1.2, 0.0, 0.0), shut.searched, shut.passable)
+    at = Belief(shut.occupancy, shut.heat, shut.spec, Pose2(0.7, 0.0, 0.0), shut.searched, shut.passable)
     assert pol.act(None, at) == Action.IDLE
     opened = closed_room(door_open=True)
     at = Belief(opened.occupancy, opened.heat, opened.spec, Pose2(1.2, 0.0, 0.0), opened.searched,

@@ -91,6 +91,24 @@ def test_speed_options_compute_the_same_q_values(speed):
     assert np.allclose(ref, other, atol=2e-2 if speed.bf16 else 1e-5)
 
 
+def test_bf16_target_kept_in_bf16_gives_the_updates_autocast_gives():
+    """With bf16 the target network's weights are stored in bf16 (autocast would cast them at every
+    forward): the updates are the ones an fp32-stored target under autocast gives, bit for bit."""
+    batches = [_batch(seed=s).sample(32) for s in range(3)]
+    kept = DQNLearner(DQNConfig(), LearnerConfig(bf16=True), seed=3)
+    cast = DQNLearner(DQNConfig(), LearnerConfig(bf16=True), seed=3)
+    cast.target.float()  # the weights autocast casts per forward
+    assert next(kept.target.parameters()).dtype == torch.bfloat16
+    for i, b in enumerate(batches):
+        a, c = kept.update(b), cast.update(b)
+        assert np.array_equal(a["td_abs"], c["td_abs"]) and a["loss"] == c["loss"]
+        if i == 1:
+            kept.sync_target(), cast.sync_target()
+            assert next(kept.target.parameters()).dtype == torch.bfloat16
+    for p, q in zip(kept.net.parameters(), cast.net.parameters()):
+        assert torch.equal(p, q)
+
+
 def test_double_dqn_target_uses_the_online_argmax():
     replay = _batch()
     learner = DQNLearner(dataclasses.replace(DQNConfig(), double=True), seed=0)

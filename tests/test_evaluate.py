@@ -50,6 +50,21 @@ def test_bad_policy_name_is_a_clear_error():
         make_policy("runs/x/best.pt", 0)
 
 
+def test_a_heuristic_yaml_names_its_belief_source(tmp_path):
+    from fireugv.evaluate import belief_source
+
+    fires = tmp_path / "fires.yaml"
+    fires.write_text("belief: fires\nclearance: 0.6\n")
+    plain = tmp_path / "plain.yaml"
+    plain.write_text("clearance: 0.6\n")
+    assert belief_source(str(fires)) == "fires" and belief_source(str(plain)) == "sensors"
+    assert make_policy(str(fires), 0).cfg.clearance == 0.6
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("belief: truth\n")
+    with pytest.raises(FireUGVError, match="bad.yaml: belief: 'truth', expected one of sensors"):
+        make_policy(str(bad), 0)
+
+
 def test_statistics():
     lo, hi = wilson(8, 10)
     assert lo == pytest.approx(0.4902, abs=1e-3) and hi == pytest.approx(0.9433, abs=1e-3)

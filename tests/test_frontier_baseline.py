@@ -269,3 +269,24 @@ def test_parse_fields_types_each_field_and_names_the_fields_on_a_bad_one():
             ValueError, match="is not FIELD=VALUE of HeuristicConfig .*spray_patience"
         ):
             parse_fields(bad)
+
+
+def test_clearance_keeps_the_path_to_the_middle_of_a_corridor():
+    """A 1.2 m corridor, the robot and a fire 0.3 m off its middle: the plain plan runs straight
+    along that line (0.3 m from the wall is outside the inflation); with ``clearance`` 0.6 m the
+    cells near the wall cost more and the path keeps nearer the middle."""
+    occ = np.full(SPEC.shape, 255, np.uint8)
+    xs, ys = SPEC.cell_centers()
+    X, Y = np.meshgrid(xs, ys)
+    occ[(np.abs(Y) < 0.6) & (np.abs(X) < 2.8)] = 0
+    heat = np.zeros(SPEC.shape, np.uint8)
+    (r, c), _ = SPEC.world_to_cell(np.array([2.4, -0.3]))
+    heat[r, c] = 255
+    b = Belief(occ, heat, SPEC, Pose2(-2.4, -0.3, 0.0))
+    off_middle = {}
+    for clearance in (0.0, 0.6):
+        pol = FrontierBaseline(HeuristicConfig(clearance=clearance))
+        pol._plan(b, (2.4, -0.3))
+        mid = np.array([p for p in pol.path if abs(p[0]) < 1.5])
+        off_middle[clearance] = float(np.abs(mid[:, 1]).mean())
+    assert off_middle[0.0] > 0.2 and off_middle[0.6] < 0.1, off_middle

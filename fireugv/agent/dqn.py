@@ -73,6 +73,10 @@ class DQNLearner:
             self.net = q_network(cfg, self.obs_cfg, n_actions)
         self.net.to(self.device)
         self.target = copy.deepcopy(self.net).requires_grad_(False)
+        if self.speed.bf16:
+            # autocast casts every weight to bf16 at every forward; the target's change only at a
+            # sync, so it keeps them in bf16: the same numbers, one cast per sync, not per update
+            self.target.to(torch.bfloat16)
         # fused: one kernel for Adam's element-wise maths (its step was 42 % of an update unfused)
         self.optim = torch.optim.Adam(
             self.net.parameters(), lr=cfg.lr, eps=cfg.adam_eps, fused=True

@@ -53,6 +53,9 @@ CHOICES = {"doors": DOOR_MODES, "fire_choice": ("nearest", "hottest"), "spray_di
 """the string fields of ``HeuristicConfig`` this policy reads, and their values"""
 DOOR_HOLD_GROW = 0.2
 """[m] a door waited on in vain: the leaf cells ahead, grown by this, count as wall while it is held"""
+SWING_CLEAR = 1.2
+"""[m] closer than this to a shut door leaf it waits for, the robot first backs off to this plus
+0.1 m (the widest leaf is 1.1 m: inside that it may stand in a hinge leaf's swing)"""
 DOOR_STANDOFF = 1.6
 """[m] path length short of a shut door's leaf where the robot waits: out of a hinge leaf's swing
 (leaves are 0.8-1.1 m wide, the robot's radius 0.25 m; a door does not swing onto the robot, it
@@ -130,6 +133,8 @@ class FrontierBaseline:
                 self._front_ahead = FIRE_AHEAD
         leaf = self._shut_door_ahead(belief)
         if leaf is not None:  # wait out of the leaf's swing (a hinge door cannot open onto it)
+            if self._retreat_from(belief, leaf):
+                return self._follow(pose, belief)
             return self._wait_at_door(belief, leaf)
         return self._follow(pose, belief)
 
@@ -228,6 +233,7 @@ class FrontierBaseline:
             blocked[rc[inside, 0], rc[inside, 1]] = True
         self._doors = self._door_cells(b, blocked) if doors else np.zeros_like(blocked)
         blocked &= ~self._doors
+        self._raw_blocked = blocked
         r = int(math.ceil(c.inflate / spec.resolution))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
@@ -271,6 +277,17 @@ class FrontierBaseline:
             self._plan_on(b, fire, doors=True)
         if not self.path and fire is not None:
             self._plan_on(b, None, doors=True)
+        if not self.path and self._release_held(b):  # no other way: wait at the held doors again
+            self._plan(b, fire)
+
+    def _release_held(self, b: Belief) -> bool:
+        """Drop every door hold (``door_retry``); True if one was held. A held door is worth
+        giving up on only while the plan has somewhere else to go: shut in a room whose door
+        closed behind it, the robot waits at that door rather than turning in place."""
+        if self.held_until is None or not (self._held(b) > self.t).any():
+            return False
+        self.held_until[:] = 0
+        return True
 
     def _plan_on(self, b: Belief, fire, doors: bool) -> None:
         blocked, unknown, spec = self.planning_grid(b, doors)
@@ -278,9 +295,12 @@ class FrontierBaseline:
         (sr, sc), inside = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
         blocked[sr, sc] = False  # the robot's own cell is free, whatever the inflation says
         cost = None
-        if self._soft is not None:
+        if self._soft is not None or self.cfg.clearance > self.cfg.inflate:
             cost = np.where(unknown, self.cfg.unknown_cost, 1.0)
+        if self._soft is not None:
             cost[self._soft] = self.cfg.transient_cost
+        if self.cfg.clearance > self.cfg.inflate:
+            cost += self._clearance_cost(spec)
         if fire is not None:
             goal = np.zeros_like(blocked)
             (gr, gc), _ = spec.world_to_cell(np.array(fire))
@@ -314,6 +334,14 @@ class FrontierBaseline:
         self.goal_is_fire = fire is not None
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
         self._sight_grid = (blocked, spec)  # what the path was planned around, for ``_in_sight``
+
+    def _clearance_cost(self, spec: GridSpec) -> np.ndarray:
+        """Extra cost per planning cell near obstacles (``clearance``): ``clearance_cost`` at
+        ``inflate`` from the nearest blocked cell, falling linearly to 0 at ``clearance``."""
+        c = self.cfg
+        free = (~self._raw_blocked).astype(np.uint8)
+        d = cv2.distanceTransform(free, cv2.DIST_L2, 3) * spec.resolution
+        return c.clearance_cost * np.clip((c.clearance - d) / (c.clearance - c.inflate), 0.0, 1.0)
 
     @staticmethod
     def _doors_to_unknown(door: np.ndarray, near_unknown: np.ndarray) -> np.ndarray:
@@ -453,6 +481,31 @@ class FrontierBaseline:
             b.occupancy[r0 : r + n + 1, c0 : c + n + 1] >= self.cfg.occupied_u8
         )
         return np.argwhere(win) + (r0, c0)
+
+    def _retreat_from(self, b: Belief, leaf: np.ndarray) -> bool:
+        """Standing within ``SWING_CLEAR`` of the shut leaf ``leaf`` (its belief cells), set the
+        path to the nearest known-free planning cell ``SWING_CLEAR + 0.1`` m from it and return
+        True; else (or with no such cell reachable) False. A hinge leaf does not swing onto the
+        robot: in a room whose door shut behind it, the robot waiting beside the door keeps it
+        shut."""
+        xy = b.spec.cell_to_world(leaf)
+        if np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y).min() >= SWING_CLEAR:
+            return False
+        blocked, unknown, spec = self.planning_grid(b, doors=False)
+        (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
+        blocked[sr, sc] = False
+        near = np.ones(blocked.shape, np.uint8)
+        lrc, inside = spec.world_to_cell(xy)
+        near[lrc[inside, 0], lrc[inside, 1]] = 0
+        d = cv2.distanceTransform(near, cv2.DIST_L2, 3) * spec.resolution
+        goal = ~blocked & ~unknown & (d >= SWING_CLEAR + 0.1)
+        cells = astar(blocked, unknown, (int(sr), int(sc)), goal, None, self.cfg.unknown_cost)
+        if not cells:
+            return False
+        self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
+        self._sight_grid = (blocked, spec)
+        self.age = self.cfg.replan_every  # plan toward the door again from there
+        return bool(self.path)
 
     def _hold_leaf_ahead(self, b: Belief) -> bool:
         """Hold the door-leaf cells in the swept path ahead as wall (``doors`` on and some there)."""
