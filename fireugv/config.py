@@ -817,7 +817,10 @@ class HeuristicConfig:
     clearance: float = 0.0
     """[m] frontier A*: planning cells closer than this to an obstacle cost more, rising from
     nothing at ``clearance`` to ``clearance_cost`` at ``inflate`` (a costmap's inflation decay), so
-    paths keep to the middle of doorways and corridors (0 = off)"""
+    paths keep to the middle of doorways and corridors (0 = off, the default: at 0.6 m, 50 maps/train
+    episodes gave 62 % / 56 % and 1.18 collisions per episode against 60 % / 54 % / 0.72, 30 maps/val
+    70 % / 60 % / 0.37 against 67 % / 60 % / 0.53, and with the true fires painted in 80 % / 80 %
+    against 88 % / 82 % on maps/train: within noise, no default)"""
     clearance_cost: float = 2.0
     """[-] the extra cost per cell at ``inflate`` from an obstacle (``clearance``)"""
     occupied_u8: int = 170
