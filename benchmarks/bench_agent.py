@@ -18,8 +18,9 @@ Stable-Baselines3's DQN beside ours on the same env and hyperparameters.
    interleaved over ``rounds`` rounds of ``updates`` updates and report the median round. Each first
    fits a fixed synthetic batch with discount 0 (the target is the reward: a regression) for
    ``learn_updates`` updates from the same initial weights: its final loss beside fp32's shows the
-   option still learns. Rows marked * rebuild the learner's optimiser here only (not a
-   ``LearnerConfig`` option): ``Adam(fused=False)``, the per-parameter loop it used before. One
+   option still learns. Rows marked * change the learner here only (not a ``LearnerConfig``
+   option): ``Adam(fused=False)``, the per-parameter loop; the bf16 learner with its target net in
+   float32, which autocast casts at every forward (the learner keeps it in bf16). One
    bf16 update also runs under ``ONEDNN_VERBOSE`` to list the oneDNN kernels (AMX or not).
 3. ``profile``: ``configs/main.yaml`` trained for ``profile_steps`` in each of the trainer's
    layouts (``LAYOUTS``: lockstep or the learner thread, one collecting process or one per env),
@@ -70,7 +71,8 @@ VARIANTS = {
     "bf16 + channels_last": ({"bf16": True, "channels_last": True}, 1, {}),
     "compile": ({"compile": True}, 1, {}),
     "threads 2": ({"threads": 2}, 2, {}),
-    "unfused Adam*": ({}, 1, {"fused": False}),
+    "unfused Adam*": ({}, 1, {"adam": {"fused": False}}),
+    "bf16, fp32 target*": ({"bf16": True}, 1, {"target": "float32"}),
 }
 QUICK = dict(capacity=2_000, sample_calls=50, updates=2, rounds=2, learn_updates=5, compile=False,
              train_steps=120, train_learning_starts=60, train_envs=(1,), sb3_steps=160,
@@ -173,17 +175,19 @@ def synthetic_batch(seed: int, batch: int = 32, discount: float = 0.99, grid: in
                  indices=np.arange(batch), demo=np.zeros(batch, bool))  # fmt: skip
 
 
-def _learner(fields: dict, adam: dict, seed: int):
+def _learner(fields: dict, swap: dict, seed: int):
     import torch
 
     from fireugv.agent.dqn import DQNLearner
 
     cfg = DQNConfig()
     learner = DQNLearner(cfg, LearnerConfig(**fields), seed=seed)
-    if adam:  # benchmark-only: the optimiser DQNLearner builds, with extra keywords
+    if "adam" in swap:  # benchmark-only: the optimiser DQNLearner builds, with extra keywords
         learner.optim = torch.optim.Adam(
-            learner.net.parameters(), lr=cfg.lr, eps=cfg.adam_eps, **adam
+            learner.net.parameters(), lr=cfg.lr, eps=cfg.adam_eps, **swap["adam"]
         )
+    if "target" in swap:  # benchmark-only: the target net's weights in this dtype
+        learner.target.to(getattr(torch, swap["target"]))
     return learner
 
 
@@ -204,13 +208,13 @@ def bench_learner(updates: int, rounds: int, learn_updates: int, seed: int, comp
     threads0 = torch.get_num_threads()
     fit_batch, time_batch = synthetic_batch(seed, discount=0.0), synthetic_batch(seed + 1)
     learners, rows = {}, {}
-    for name, (fields, threads, adam) in variants.items():
+    for name, (fields, threads, swap) in variants.items():
         if fields.get("compile") and not compile:
             rows[name] = {"skipped": "--no-compile"}
             continue
         torch.set_num_threads(threads)
         try:
-            learners[name] = _learner(fields, adam, seed)
+            learners[name] = _learner(fields, swap, seed)
             rows[name] = _fit(learners[name], fit_batch, learn_updates)
         except Exception as e:  # torch.compile needs a working C++ toolchain
             learners.pop(name, None)
@@ -666,7 +670,9 @@ def _table_learner(res: dict, cpu: dict) -> list[str]:
     lines = ["## Learner (`DQNLearner.update`, batch 32)", "",
              f"{s['rounds']} interleaved rounds of {s['updates']} updates, median round; learns: loss "
              f"after {s['learn_updates']} updates on a fixed regression batch (discount 0) under half "
-             "its first and within 1.5x fp32's. * = `Adam(fused=False)` (the per-parameter loop) swapped in by the benchmark only.",
+             "its first and within 1.5x fp32's. * = changed by the benchmark only: `Adam(fused=False)` (the "
+             "per-parameter loop); the bf16 learner's target net in float32, cast at every forward (the "
+             "learner keeps it in bf16).",
              "", "| option | updates/s | ms / update | vs fp32 | first loss | loss after fit | vs fp32 | learns |",
              "|---|---:|---:|---:|---:|---:|---:|---|"]  # fmt: skip
     for name, r in res["learner"]["variants"].items():
