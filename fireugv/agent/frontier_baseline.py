@@ -19,8 +19,10 @@ cropping), each step:
 Doors (``HeuristicConfig.doors``, ``off`` in the ``paper`` preset): a shut door is wall to the LiDAR,
 so where the belief marks door leaves the camera has seen (``Belief.passable``), their blocked
 cells are passable at ``transient_cost`` and a door with unknown space behind it is a frontier
-too. In front of a shut one on its path the robot waits (IDLE) for ``door_wait`` steps; then that
-door counts as wall for ``door_retry`` steps and the plan goes elsewhere.
+too. In front of a shut one on its path the robot waits (IDLE) for ``door_wait`` steps, backing
+off first to ``SWING_CLEAR`` from its leaf (a hinge leaf does not swing onto it); then that door
+counts as wall for ``door_retry`` steps and the plan goes elsewhere, or, with nowhere else to go,
+every hold is dropped and it waits there again.
 """
 
 from __future__ import annotations
