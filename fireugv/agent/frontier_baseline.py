@@ -28,6 +28,7 @@ every hold is dropped and it waits there again.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import cv2
 import numpy as np
@@ -62,6 +63,17 @@ DOOR_STANDOFF = 1.6
 """[m] path length short of a shut door's leaf where the robot waits: out of a hinge leaf's swing
 (leaves are 0.8-1.1 m wide, the robot's radius 0.25 m; a door does not swing onto the robot, it
 waits for it instead)"""
+
+
+class _Grids(NamedTuple):
+    """The planning grid of one plan (``FrontierBaseline._grids``)."""
+
+    blocked: np.ndarray  # inflated obstacles, the robot's own ring freed
+    unknown: np.ndarray
+    spec: GridSpec
+    door: np.ndarray  # door-leaf cells planned through (all False without doors)
+    soft: np.ndarray | None  # their inflation, passable at ``transient_cost``
+    raw: np.ndarray  # obstacles before inflation (door cells left out)
 
 
 class FrontierBaseline:
@@ -225,6 +237,13 @@ class FrontierBaseline:
     def planning_grid(self, b: Belief, doors: bool = False) -> tuple[np.ndarray, np.ndarray, GridSpec]:
         """(blocked, unknown) bool masks on the coarse planning grid, and its GridSpec; with
         ``doors``, the door leaves the camera saw are not blocked (``_door_cells``, ``_soft``)."""
+        g = self._grids(b, doors)
+        self._doors, self._soft = g.door, g.soft
+        return g.blocked, g.unknown, g.spec
+
+    def _grids(self, b: Belief, doors: bool) -> _Grids:
+        """``planning_grid``'s masks, the door cells and their soft ring, and the obstacles before
+        inflation, without touching the plan's state (expired bumps are dropped)."""
         c, s = self.cfg, b.spec
         k = self._block(b)
         spec = s.coarsened(k)
@@ -233,23 +252,22 @@ class FrontierBaseline:
         if self.bumps:
             rc, inside = spec.world_to_cell(np.array([bp[:2] for bp in self.bumps]))
             blocked[rc[inside, 0], rc[inside, 1]] = True
-        self._doors = self._door_cells(b, blocked) if doors else np.zeros_like(blocked)
-        blocked &= ~self._doors
-        self._raw_blocked = blocked
+        door = self._door_cells(b, blocked) if doors else np.zeros_like(blocked)
+        blocked &= ~door
         r = int(math.ceil(c.inflate / spec.resolution))
         disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
         inflated = cv2.dilate(blocked.astype(np.uint8), disk).astype(bool)
         # a door's leaf and its inflation are passable at a cost, so a path keeps off a leaf
         # that stands open where there is room (and goes through a shut one where there is none)
-        self._soft = None
-        if self._doors.any():
-            self._soft = cv2.dilate(self._doors.astype(np.uint8), disk).astype(bool) & ~inflated
+        soft = None
+        if door.any():
+            soft = cv2.dilate(door.astype(np.uint8), disk).astype(bool) & ~inflated
         # the robot may stand inside the inflation (closer to a wall than its radius says, from map
         # noise): free its own cell and the raw-free ring around it so a path out exists
         (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
         r0, r1, c0, c1 = max(sr - 1, 0), sr + 2, max(sc - 1, 0), sc + 2
         inflated[r0:r1, c0:c1] = blocked[r0:r1, c0:c1]
-        return inflated, unknown, spec
+        return _Grids(inflated, unknown, spec, door, soft, blocked)
 
     def _door_cells(self, b: Belief, blocked: np.ndarray) -> np.ndarray:
         """Planning cells blocked now where the camera saw a door leaf, less the doors given up
@@ -292,17 +310,18 @@ class FrontierBaseline:
         return True
 
     def _plan_on(self, b: Belief, fire, doors: bool) -> None:
-        blocked, unknown, spec = self.planning_grid(b, doors)
-        door = self._doors
+        g = self._grids(b, doors)
+        blocked, unknown, spec, door = g.blocked, g.unknown, g.spec, g.door
+        self._doors, self._soft = door, g.soft
         (sr, sc), inside = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
         blocked[sr, sc] = False  # the robot's own cell is free, whatever the inflation says
         cost = None
-        if self._soft is not None or self.cfg.clearance > self.cfg.inflate:
+        if g.soft is not None or self.cfg.clearance > self.cfg.inflate:
             cost = np.where(unknown, self.cfg.unknown_cost, 1.0)
-        if self._soft is not None:
-            cost[self._soft] = self.cfg.transient_cost
+        if g.soft is not None:
+            cost[g.soft] = self.cfg.transient_cost
         if self.cfg.clearance > self.cfg.inflate:
-            cost += self._clearance_cost(spec)
+            cost += self._clearance_cost(g.raw, spec)
         if fire is not None:
             goal = np.zeros_like(blocked)
             (gr, gc), _ = spec.world_to_cell(np.array(fire))
@@ -337,11 +356,12 @@ class FrontierBaseline:
         self.path = [tuple(spec.cell_to_world(np.array(rc))) for rc in cells[1:]]
         self._sight_grid = (blocked, spec)  # what the path was planned around, for ``_in_sight``
 
-    def _clearance_cost(self, spec: GridSpec) -> np.ndarray:
+    def _clearance_cost(self, raw: np.ndarray, spec: GridSpec) -> np.ndarray:
         """Extra cost per planning cell near obstacles (``clearance``): ``clearance_cost`` at
-        ``inflate`` from the nearest blocked cell, falling linearly to 0 at ``clearance``."""
+        ``inflate`` from the nearest cell of ``raw`` (blocked, before inflation), falling linearly
+        to 0 at ``clearance``."""
         c = self.cfg
-        free = (~self._raw_blocked).astype(np.uint8)
+        free = (~raw).astype(np.uint8)
         d = cv2.distanceTransform(free, cv2.DIST_L2, 3) * spec.resolution
         return c.clearance_cost * np.clip((c.clearance - d) / (c.clearance - c.inflate), 0.0, 1.0)
 
@@ -493,7 +513,8 @@ class FrontierBaseline:
         xy = b.spec.cell_to_world(leaf)
         if np.hypot(xy[:, 0] - b.pose.x, xy[:, 1] - b.pose.y).min() >= SWING_CLEAR:
             return False
-        blocked, unknown, spec = self.planning_grid(b, doors=False)
+        g = self._grids(b, doors=False)  # the plan's door cells stay as they are
+        blocked, unknown, spec = g.blocked, g.unknown, g.spec
         (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
         blocked[sr, sc] = False
         near = np.ones(blocked.shape, np.uint8)

@@ -12,8 +12,6 @@ any frame voted on; ``new_searched`` counts those the last update marked for the
 
 from __future__ import annotations
 
-import math
-
 import cv2
 import numpy as np
 
@@ -64,12 +62,8 @@ class HeatGrid:
         _, xn, yn = self._rays
         cam = np.stack([xn * depth_m, yn * depth_m, depth_m], axis=-1)
         x, y, z = camera_to_map(cam, T_robot_cam, pose)
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        eye = (
-            pose.x + c * T_robot_cam[0, 3] - s * T_robot_cam[1, 3],
-            pose.y + s * T_robot_cam[0, 3] + c * T_robot_cam[1, 3],
-        )
-        return x, y, z, np.array(eye)
+        ex, ey, _ = camera_to_map(np.zeros(3), T_robot_cam, pose)  # the camera's own position
+        return x, y, z, np.array([ex, ey])
 
     def update(
         self,
