@@ -834,6 +834,11 @@ class HeuristicConfig:
     spray_reach: float = 0.75
     """[m] spray when the fire's nearest hot cell (its near surface) is this close to the robot
     centre: the robot's edge then within 0.5 m of the fire (navigation success), the nozzle in reach"""
+    fire_sight: bool = True
+    """frontier A*: the fire's goal is floor within reach that a straight line joins to the fire
+    through the LiDAR map, and the robot drives straight at it or sprays only with that line clear
+    (off in the paper preset: the goal disc round the fire reaches across a wall, where the robot
+    stands turning at the wall with the fire 1.3 m off behind it)"""
     fire_choice: str = "nearest"
     """which fire in the heat belief is the goal: ``nearest``, the peak of the hot cells nearest the
     robot, or ``hottest``, the hottest cell anywhere (the paper preset: saturated cells of two
@@ -935,7 +940,7 @@ class HeuristicConfig:
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     "paper": {"doors": "off", "fire_choice": "hottest", "spray_distance": "hottest",
-              "spray_cone": math.radians(30)},
+              "spray_cone": math.radians(30), "fire_sight": False},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }

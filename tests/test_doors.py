@@ -147,8 +147,9 @@ def test_a_held_door_is_planned_through_again_after_door_retry():
 
 def test_it_backs_out_of_a_shut_leafs_swing_before_waiting():
     """0.5 m from the shut leaf (inside a hinge leaf's swing) it does not wait there: its path
-    leads to floor SWING_CLEAR + 0.1 m from the leaf, and there it waits."""
-    from fireugv.agent.frontier_baseline import SWING_CLEAR
+    leads to floor RETREAT_TO from the leaf, and there it waits; just inside SWING_CLEAR it has
+    that far to drive (more than the 0.25 m a path point counts as reached in), not a turn."""
+    from fireugv.agent.frontier_baseline import RETREAT_TO, SWING_CLEAR
 
     b = closed_room()
     pol = FrontierBaseline(heuristic_preset("default"))
@@ -156,16 +157,26 @@ def test_it_backs_out_of_a_shut_leafs_swing_before_waiting():
     assert pol.act(None, at) != Action.IDLE
     leaf = SPEC.cell_to_world(np.argwhere(b.passable))
     end = np.array(pol.path[-1])
-    assert np.hypot(*(leaf - end).T).min() >= SWING_CLEAR, "the path ends out of the swing"
+    assert np.hypot(*(leaf - end).T).min() >= RETREAT_TO - 0.05, "the path ends out of the swing"
     there = Belief(b.occupancy, b.heat, b.spec, Pose2(float(end[0]), float(end[1]), 0.0),
                    b.searched, b.passable)  # fmt: skip
-    assert FrontierBaseline(heuristic_preset("default")).act(None, there) == Action.IDLE
+    assert FrontierBaseline(heuristic_preset("default")).act(None, there) in (Action.IDLE, Action.FORWARD)
+    step = Belief(b.occupancy, b.heat, b.spec, Pose2(float(end[0]) + 0.2, float(end[1]), 0.0),
+                  b.searched, b.passable)  # fmt: skip
+    assert FrontierBaseline(heuristic_preset("default")).act(None, step) == Action.IDLE, (
+        "a step on from there it waits, out of the swing"
+    )
+    x = 2.0 - SWING_CLEAR + 0.05  # the leaf is at x = 2.0-2.1 m
+    edge = Belief(b.occupancy, b.heat, b.spec, Pose2(x, 0.0, 0.0), b.searched, b.passable)
+    pol = FrontierBaseline(heuristic_preset("default"))
+    assert pol.act(None, edge) != Action.IDLE
+    assert pol.path and math.dist(pol.path[-1], (x, 0.0)) > 0.25, "somewhere to drive to"
 
 
 def test_when_the_door_opens_it_drives_through():
     pol = FrontierBaseline(heuristic_preset("default"))
     shut = closed_room()
-    at = Belief(shut.occupancy, shut.heat, shut.spec, Pose2(0.7, 0.0, 0.0), shut.searched, shut.passable)
+    at = Belief(shut.occupancy, shut.heat, shut.spec, Pose2(0.4, 0.0, 0.0), shut.searched, shut.passable)
     assert pol.act(None, at) == Action.IDLE
     opened = closed_room(door_open=True)
     at = Belief(opened.occupancy, opened.heat, opened.spec, Pose2(1.2, 0.0, 0.0), opened.searched,

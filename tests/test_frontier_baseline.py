@@ -290,3 +290,52 @@ def test_clearance_keeps_the_path_to_the_middle_of_a_corridor():
         mid = np.array([p for p in pol.path if abs(p[0]) < 1.5])
         off_middle[clearance] = float(np.abs(mid[:, 1]).mean())
     assert off_middle[0.0] > 0.2 and off_middle[0.6] < 0.1, off_middle
+
+
+def test_sight_from_stops_at_a_wall_and_leaves_out_the_points_own_base():
+    from fireugv.agent.viewpoints import sight_from
+
+    spec = GridSpec(0.0, 0.0, 0.1, 40, 40)
+    occ = np.zeros(spec.shape, bool)
+    occ[:, 20] = True  # a wall at x = 2.0-2.1 m
+    occ[18:23, 14:17] = True  # something solid round the point itself
+    seen = sight_from(occ, spec, (1.55, 2.05), 1.5, clear=0.3)
+    xs, ys = spec.cell_centers()
+    near = np.hypot(xs[None, :] - 1.55, ys[:, None] - 2.05) <= 1.4
+    assert seen[near & (xs[None, :] < 1.95)].all(), "the wall's near side, its own base left out"
+    assert not seen[:, 20:].any(), "nothing on or past the wall"
+    assert not seen[~(np.hypot(xs[None, :] - 1.55, ys[:, None] - 2.05) <= 1.6)].any(), "nothing past the range"
+    kept = sight_from(occ, spec, (1.55, 2.05), 1.5)
+    assert kept.sum() < seen.sum() / 3, "without clear, its own base hides most of it"
+    assert sight_from(occ, spec, (9.0, 2.0), 1.5).all(), "off the grid: no restriction"
+
+
+def test_a_fire_across_a_wall_is_neither_sprayed_nor_driven_at_the_plan_goes_round():
+    """A fire 1.1 m off behind a wall (in reach of the goal disc round it): the default plans to
+    floor on the fire's side, round the wall's end; the paper preset sprays through the wall."""
+    b = belief(Pose2(0, 0, 0), fire=(1.3, 0.0))
+    xs, ys = SPEC.cell_centers()
+    rows = np.flatnonzero(ys < 2.0)
+    cols = np.flatnonzero((xs > 0.55) & (xs < 0.7))
+    b.occupancy[np.ix_(rows, cols)] = 255  # a wall from the south edge to y = 2 m, 0.6 m ahead
+    from fireugv.config import heuristic_preset
+
+    pol = FrontierBaseline()
+    a = pol.act(None, b)
+    assert a != Action.SPRAY
+    assert pol.goal_is_fire and len(pol.path) > 5, "a planned path, not the straight last stretch"
+    end = pol.path[-1]
+    assert end[0] > 0.7, "it ends on the fire's side of the wall"
+    assert max(y for _, y in pol.path) > 2.0, "round the wall's end"
+    # in reach of its near surface, the wall 0.3 m ahead: the default does not spray it
+    from fireugv.oracle import paint_fires
+
+    rows2 = np.flatnonzero(ys < 2.0)
+    cols2 = np.flatnonzero((xs > 0.3) & (xs < 0.4))
+    b2 = belief(Pose2(0, 0, 0))
+    paint_fires(b2.heat, SPEC, np.array([[1.0, 0.0]]), np.array([0.35]))
+    b2.occupancy[np.ix_(rows2, cols2)] = 255
+    assert FrontierBaseline().act(None, b2) != Action.SPRAY
+    b3 = belief(Pose2(0, 0, 0), fire=(0.6, 0.0))
+    b3.occupancy[np.ix_(rows2, cols2)] = 255
+    assert FrontierBaseline(heuristic_preset("paper")).act(None, b3) == Action.SPRAY, "the paper preset sprays the wall"

@@ -10,17 +10,19 @@ cropping), each step:
    camera sees into it): frontier exploration;
 2. plan: A* (8-connected, octile heuristic) on a coarse grid, occupied cells inflated by the robot
    radius plus a margin; unknown space is traversable at a cost; replanned every ``replan_every``
-   steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door);
-3. act: spray when the goal is a fire within reach and ahead (for ``spray_patience`` steps at
-   most: then that fire is taken for out and its leftover heat is no goal); else turn toward the
-   farthest point of the path (within 2.5 m of it) that a straight line reaches through the
+   steps, when the goal moves, or when the path ahead turns occupied (a cart, a closing door).
+   A fire's goal is the floor within reach of it that a straight line joins to it through the
+   LiDAR map (``fire_sight``), not the floor across a wall from it;
+3. act: spray when the goal is a fire within reach, ahead and in sight (for ``spray_patience``
+   steps at most: then that fire is taken for out and its leftover heat is no goal); else turn
+   toward the farthest point of the path (within 2.5 m of it) that a straight line reaches through the
    inflated grid, or drive forward when facing it; after a collision, turn away first.
 
 Doors (``HeuristicConfig.doors``, ``off`` in the ``paper`` preset): a shut door is wall to the LiDAR,
 so where the belief marks door leaves the camera has seen (``Belief.passable``), their blocked
 cells are passable at ``transient_cost`` and a door with unknown space behind it is a frontier
 too. In front of a shut one on its path the robot waits (IDLE) for ``door_wait`` steps, backing
-off first to ``SWING_CLEAR`` from its leaf (a hinge leaf does not swing onto it); then that door
+off first to ``RETREAT_TO`` from its leaf (a hinge leaf does not swing onto it); then that door
 counts as wall for ``door_retry`` steps and the plan goes elsewhere, or, with nowhere else to go,
 every hold is dropped and it waits there again.
 """
@@ -39,6 +41,7 @@ from ..geometry import wrap_angle
 from ..grid import GridSpec, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
+from .viewpoints import sight_from
 
 FIRE_AHEAD = 0.3
 """[m] on the last stretch to a fire (``spray_distance: surface``) the front check looks this far
@@ -48,6 +51,9 @@ SWING_SPINS = 16
 """[steps] escape turns without three steps forward in between, with a door leaf in the way: the
 robot stands in the leaf's swing (the door waits for it, it for the door); the leaf is held as
 wall so the plan leads out"""
+FIRE_BASE = 0.45
+"""[m] occupied cells this close to a fire's middle are its own solid base (fire radii are
+0.2-0.4 m), not a wall between it and the robot (``fire_sight``)"""
 NEAR_SURFACE_RADIUS = 0.5
 """[m] hot cells this close to the hottest one are the same fire (``spray_distance: surface``)"""
 DOOR_MODES = ("off", "fallback", "always")
@@ -56,13 +62,19 @@ CHOICES = {"doors": DOOR_MODES, "fire_choice": ("nearest", "hottest"), "spray_di
 """the string fields of ``HeuristicConfig`` this policy reads, and their values"""
 DOOR_HOLD_GROW = 0.2
 """[m] a door waited on in vain: the leaf cells ahead, grown by this, count as wall while it is held"""
-SWING_CLEAR = 1.2
-"""[m] closer than this to a shut door leaf it waits for, the robot first backs off to this plus
-0.1 m (the widest leaf is 1.1 m: inside that it may stand in a hinge leaf's swing)"""
-DOOR_STANDOFF = 1.6
-"""[m] path length short of a shut door's leaf where the robot waits: out of a hinge leaf's swing
-(leaves are 0.8-1.1 m wide, the robot's radius 0.25 m; a door does not swing onto the robot, it
-waits for it instead)"""
+SWING_CLEAR = 1.4
+"""[m] closer than this to a shut door leaf it waits for, the robot first backs off to
+``RETREAT_TO``: a hinge leaf's edge sweeps a quarter circle as wide as the leaf (at most 1.1 m)
+round its hinge, and the leaf stops where it would touch the robot (radius 0.25 m), so a robot
+nearer the hinge than 1.35 m keeps the door shut"""
+RETREAT_TO = 1.7
+"""[m] ... to known-free floor this far from the leaf: 0.3 m past ``SWING_CLEAR``, more than the
+0.25 m within which a path point counts as reached (a retreat shorter than that left the robot
+turning in place where it stood)"""
+DOOR_STANDOFF = 1.9
+"""[m] path length short of a shut door's leaf where the robot waits: one 0.2 m step past
+``RETREAT_TO``, so a robot driving up to a door stops out of a hinge leaf's swing (a door does
+not swing onto the robot, it waits for it instead)"""
 
 
 class _Grids(NamedTuple):
@@ -122,6 +134,8 @@ class FrontierBaseline:
             near = self._near_surface(belief, fire) if c.spray_distance == "surface" else fire
             d = math.hypot(near[0] - pose.x, near[1] - pose.y)
             bearing = wrap_angle(math.atan2(fire[1] - pose.y, fire[0] - pose.x) - pose.yaw)
+            if d <= c.spray_reach + 0.6 and c.fire_sight and not self._fire_in_sight(belief, fire):
+                d = math.inf  # across a wall: no spraying, no straight last stretch; the plan leads round
             if d <= c.spray_reach:
                 if abs(bearing) <= c.spray_cone:
                     if not self._sprayed_enough(fire):
@@ -148,7 +162,9 @@ class FrontierBaseline:
         leaf = self._shut_door_ahead(belief)
         if leaf is not None:  # wait out of the leaf's swing (a hinge door cannot open onto it)
             if self._retreat_from(belief, leaf):
-                return self._follow(pose, belief)
+                a = self._follow(pose, belief)
+                if self.path:  # else it stood there already: wait, not turn in place
+                    return a
             return self._wait_at_door(belief, leaf)
         return self._follow(pose, belief)
 
@@ -201,6 +217,19 @@ class FrontierBaseline:
             return fire
         x, y = b.spec.cell_to_world(rc)
         return float(x), float(y)
+
+    def _fire_in_sight(self, b: Belief, fire: tuple[float, float]) -> bool:
+        """Whether the straight line from the robot to ``fire`` crosses no occupied cell of the
+        belief (``occupied_u8``), its first 0.15 m (the robot's own cell) and the fire's base
+        (``FIRE_BASE``) left out: spraying, or the last stretch straight at it, needs that line."""
+        p, f = np.array([b.pose.x, b.pose.y]), np.asarray(fire, dtype=np.float64)
+        length = float(np.hypot(*(f - p)))
+        if length <= FIRE_BASE + 0.15:
+            return True
+        t = np.arange(0.15, length - FIRE_BASE, b.spec.resolution / 3.0)
+        rc, inside = b.spec.world_to_cell(p + (f - p)[None, :] * (t / length)[:, None])
+        rc = rc[inside]
+        return not bool((b.occupancy[rc[:, 0], rc[:, 1]] >= self.cfg.occupied_u8).any())
 
     def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
         """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
@@ -328,6 +357,8 @@ class FrontierBaseline:
             yy, xx = np.ogrid[: goal.shape[0], : goal.shape[1]]
             reach = (self.cfg.spray_reach + 0.5) / spec.resolution  # the last stretch is direct
             goal = ((yy - gr) ** 2 + (xx - gc) ** 2 <= reach**2) & ~blocked
+            if self.cfg.fire_sight:  # from where a straight line reaches it, not across a wall
+                goal &= sight_from(g.raw, spec, fire, reach * spec.resolution, clear=FIRE_BASE)
             target = (gr, gc)
         else:
             known_free = ~blocked & ~unknown & ~door
@@ -506,7 +537,7 @@ class FrontierBaseline:
 
     def _retreat_from(self, b: Belief, leaf: np.ndarray) -> bool:
         """Standing within ``SWING_CLEAR`` of the shut leaf ``leaf`` (its belief cells), set the
-        path to the nearest known-free planning cell ``SWING_CLEAR + 0.1`` m from it and return
+        path to the nearest known-free planning cell ``RETREAT_TO`` from it and return
         True; else (or with no such cell reachable) False. A hinge leaf does not swing onto the
         robot: in a room whose door shut behind it, the robot waiting beside the door keeps it
         shut."""
@@ -521,7 +552,7 @@ class FrontierBaseline:
         lrc, inside = spec.world_to_cell(xy)
         near[lrc[inside, 0], lrc[inside, 1]] = 0
         d = cv2.distanceTransform(near, cv2.DIST_L2, 3) * spec.resolution
-        goal = ~blocked & ~unknown & (d >= SWING_CLEAR + 0.1)
+        goal = ~blocked & ~unknown & (d >= RETREAT_TO)
         cells = astar(blocked, unknown, (int(sr), int(sc)), goal, None, self.cfg.unknown_cost)
         if not cells:
             return False

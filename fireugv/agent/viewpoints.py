@@ -22,6 +22,7 @@ import functools
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from ..geometry import wrap_angle
@@ -85,6 +86,30 @@ def visible_cells(occluder: np.ndarray, spec: GridSpec, point, heading: float, m
     pw = occluder.shape[1] + 2 * pad
     rows, cols = flat[0][keep] // pw - pad, flat[0][keep] % pw - pad
     return np.unique(rows * occluder.shape[1] + cols)
+
+
+def sight_from(occluder: np.ndarray, spec: GridSpec, point, max_range: float, clear: float = 0.0) -> np.ndarray:
+    """(H, W) bool over ``spec``: the cells within ``max_range`` [m] of ``point`` that a straight
+    line from it reaches before any ``occluder`` cell (``view_gain``'s ray cast round the full
+    circle, rays half a cell apart at ``max_range``), the point's own cell
+    included. Occluders within ``clear`` [m] of the point do not count (a fire's own solid base).
+    All True where ``point`` is off the grid: nothing to cast from."""
+    rc, inside = spec.world_to_cell(np.asarray(point, dtype=np.float64).reshape(1, 2))
+    if not inside[0]:
+        return np.ones(occluder.shape, bool)
+    occ = occluder.astype(np.uint8)
+    if clear > 0:
+        cv2.circle(occ, (int(rc[0, 1]), int(rc[0, 0])), int(round(clear / spec.resolution)), 0, -1)
+    n_rays = max(72, int(math.ceil(4.0 * math.pi * max_range / spec.resolution)))
+    flat, open_, _, pad = _cast(occ.astype(bool), spec, np.asarray(point, dtype=np.float64).reshape(1, 2),
+                                max_range, n_rays)  # fmt: skip
+    pw = occluder.shape[1] + 2 * pad
+    hit = flat[0][open_[0]]
+    rows, cols = hit // pw - pad, hit % pw - pad
+    out = np.zeros(occluder.shape, bool)
+    out[rows, cols] = True
+    out[rc[0, 0], rc[0, 1]] = True
+    return out
 
 
 def _cast(occluder, spec: GridSpec, points: np.ndarray, max_range: float, n_rays: int):
