@@ -807,7 +807,7 @@ class HeuristicConfig:
 
     search: str = "frontier"
     """``frontier``: the nearest frontier or unsearched floor cell (the paper's baseline, the
-    default: on 30 maps/val episodes 67 % / 60 % against the viewpoint searcher's 40 % / 37 %,
+    default: on 30 maps/val episodes 63 % / 57 % against the viewpoint searcher's 40 % / 37 %,
     ``results/searcher/``); ``viewpoint``: goals are camera poses that see unsearched floor, scored
     by gain over time to reach (``fireugv.agent.heuristic``, ``heuristic_preset("viewpoint")``)"""
     plan_cell: float = 0.1
