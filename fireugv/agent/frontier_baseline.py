@@ -51,6 +51,8 @@ SWING_SPINS = 16
 """[steps] escape turns without three steps forward in between, with a door leaf in the way: the
 robot stands in the leaf's swing (the door waits for it, it for the door); the leaf is held as
 wall so the plan leads out"""
+LAST_STRETCH = 0.6
+"""[m] within ``spray_reach`` plus this of a fire in sight, the robot drives straight at it"""
 FIRE_BASE = 0.45
 """[m] occupied cells this close to a fire's middle are its own solid base (fire radii are
 0.2-0.4 m), not a wall between it and the robot (``fire_sight``)"""
@@ -134,7 +136,7 @@ class FrontierBaseline:
             near = self._near_surface(belief, fire) if c.spray_distance == "surface" else fire
             d = math.hypot(near[0] - pose.x, near[1] - pose.y)
             bearing = wrap_angle(math.atan2(fire[1] - pose.y, fire[0] - pose.x) - pose.yaw)
-            if d <= c.spray_reach + 0.6 and c.fire_sight and not self._fire_in_sight(belief, fire):
+            if d <= c.spray_reach + LAST_STRETCH and c.fire_sight and not self._fire_in_sight(belief, fire):
                 d = math.inf  # across a wall: no spraying, no straight last stretch; the plan leads round
             if d <= c.spray_reach:
                 if abs(bearing) <= c.spray_cone:
@@ -155,7 +157,7 @@ class FrontierBaseline:
         if not self.path or goal_moved or self.age >= c.replan_every or self._blocked(belief):
             self._plan(belief, fire)
         self._front_ahead = self.FRONT_AHEAD
-        if fire is not None and d <= c.spray_reach + 0.6:
+        if fire is not None and d <= c.spray_reach + LAST_STRETCH:
             self.path = [fire]  # the last stretch: straight at it
             if c.spray_distance == "surface":  # up to the fire's base, into spraying reach
                 self._front_ahead = FIRE_AHEAD

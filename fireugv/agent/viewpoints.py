@@ -83,8 +83,7 @@ def visible_cells(occluder: np.ndarray, spec: GridSpec, point, heading: float, m
     angles = np.arange(n_rays) * (2.0 * math.pi / n_rays)
     ahead = np.abs(wrap_angle(angles - heading)) <= fov / 2.0
     keep = open_[0] & ahead[:, None] & (t >= MIN_RANGE)[None, :]
-    pw = occluder.shape[1] + 2 * pad
-    rows, cols = flat[0][keep] // pw - pad, flat[0][keep] % pw - pad
+    rows, cols = _unpad(flat[0][keep], occluder.shape, pad)
     return np.unique(rows * occluder.shape[1] + cols)
 
 
@@ -94,18 +93,16 @@ def sight_from(occluder: np.ndarray, spec: GridSpec, point, max_range: float, cl
     circle, rays half a cell apart at ``max_range``), the point's own cell
     included. Occluders within ``clear`` [m] of the point do not count (a fire's own solid base).
     All True where ``point`` is off the grid: nothing to cast from."""
-    rc, inside = spec.world_to_cell(np.asarray(point, dtype=np.float64).reshape(1, 2))
+    point = np.asarray(point, dtype=np.float64).reshape(1, 2)
+    rc, inside = spec.world_to_cell(point)
     if not inside[0]:
         return np.ones(occluder.shape, bool)
     occ = occluder.astype(np.uint8)
     if clear > 0:
         cv2.circle(occ, (int(rc[0, 1]), int(rc[0, 0])), int(round(clear / spec.resolution)), 0, -1)
     n_rays = max(72, int(math.ceil(4.0 * math.pi * max_range / spec.resolution)))
-    flat, open_, _, pad = _cast(occ.astype(bool), spec, np.asarray(point, dtype=np.float64).reshape(1, 2),
-                                max_range, n_rays)  # fmt: skip
-    pw = occluder.shape[1] + 2 * pad
-    hit = flat[0][open_[0]]
-    rows, cols = hit // pw - pad, hit % pw - pad
+    flat, open_, _, pad = _cast(occ.astype(bool), spec, point, max_range, n_rays)
+    rows, cols = _unpad(flat[0][open_[0]], occluder.shape, pad)
     out = np.zeros(occluder.shape, bool)
     out[rows, cols] = True
     out[rc[0, 0], rc[0, 1]] = True
@@ -125,6 +122,12 @@ def _cast(occluder, spec: GridSpec, points: np.ndarray, max_range: float, n_rays
     base = (rc[:, 0] + pad) * pw + rc[:, 1] + pad  # (k,) flat index in the padded grid
     flat = base[:, None, None] + (dr * pw + dc)[None]
     return flat, ~np.maximum.accumulate(padded.reshape(-1)[flat], axis=2), t, pad
+
+
+def _unpad(flat: np.ndarray, shape: tuple[int, int], pad: int) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) over a grid of ``shape`` of ``_cast``'s flat indices into it padded by ``pad``."""
+    pw = shape[1] + 2 * pad
+    return flat // pw - pad, flat % pw - pad
 
 
 def _pad(grid: np.ndarray, pad: int, value) -> np.ndarray:
