@@ -132,6 +132,27 @@ def test_heat_grid_remembers_fire_not_radiator_and_fades_when_out(scene):
     assert near_max(grid, FIRE) < 0.5
 
 
+def test_heat_grid_takes_missing_depth_as_no_return_and_rejects_a_nan_probability(scene):
+    w, cam, th = scene
+    spec = GridSpec(0.0, 0.0, 0.1, 100, 30)
+    det = make_detector(PerceptionConfig())
+    f, temp, _ = frames(w, cam, th)
+    prob = det.detect(f.rgb, temp)
+    whole, holed = HeatGrid(PerceptionConfig(), spec), HeatGrid(PerceptionConfig(), spec)
+    whole.update(prob, f.depth_m, f.intrinsics, f.extrinsics, w.robot.pose)
+    depth = f.depth_m.copy()
+    depth[:, : depth.shape[1] // 2] = np.nan  # the left half has no depth
+    holed.update(prob, depth, f.intrinsics, f.extrinsics, w.robot.pose)
+    assert np.isfinite(holed.log_odds).all()
+    assert 0 < holed.searched.sum() < whole.searched.sum(), "the right half still votes"
+    assert not (holed.searched & ~whole.searched).any(), "no vote lands off the real view"
+    prob = prob.copy()
+    prob[3, 4] = np.nan
+    with pytest.raises(ValueError, match="1 non-finite pixels"):
+        holed.update(prob, f.depth_m, f.intrinsics, f.extrinsics, w.robot.pose)
+    assert np.isfinite(holed.log_odds).all(), "nothing was written"
+
+
 def test_heat_grid_prior_remembers_where_the_camera_has_looked(scene):
     """With ``l_prior`` above ``l_min``: unseen floor is faint heat, floor in view drops to 0 and is
     marked searched, ``new_searched`` counts only first looks, and ``reset`` forgets it all."""

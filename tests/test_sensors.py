@@ -6,13 +6,14 @@ import dataclasses
 import math
 
 import numpy as np
+import pybullet as p
 import pytest
 from conftest import corridor, make_map
 
 from fireugv.config import CameraConfig, LidarConfig, OdometryConfig, ThermalConfig
 from fireugv.errors import ConfigError
 from fireugv.geometry import Pose2
-from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry
+from fireugv.sim.sensors import Lidar2D, RgbdCamera, ThermalCamera, WheelOdometry, fill_zbuf
 from fireugv.sim.world import World
 from fireugv.types import Action
 
@@ -77,6 +78,47 @@ def test_camera_one_render_gives_rgb_depth_segmentation(world):
         -1,
     }
     assert world.wall_bodies[0] in set(np.unique(f.segmentation))
+
+
+def test_zbuf_holes_are_filled_exactly_on_a_wall_and_rows_without_a_return_are_far(world):
+    cam = RgbdCamera(CameraConfig(pitch_deg=0.0, noise_std=0.0))
+    cam.reset(world)
+    world.place_robot(Pose2(5.0, 1.5, 0.0))
+    T = cam.cam.world_pose(world)
+    eye, fwd, up = T[:3, 3], T[:3, 2], -T[:3, 1]
+    view = p.computeViewMatrix(eye.tolist(), (eye + fwd).tolist(), up.tolist())
+    h, w = cam.cam.height, cam.cam.width
+    zbuf = np.asarray(
+        world.client.getCameraImage(w, h, view, cam.cam.proj, renderer=p.ER_TINY_RENDERER)[3],
+        dtype=np.float32,
+    ).reshape(h, w)
+    holed = zbuf.copy()
+    holed[h // 2 - 5 : h // 2 + 5, 3 * w // 8 : 5 * w // 8] = np.nan  # inside the end wall ahead
+    holed[3, :] = np.nan
+    filled = fill_zbuf(holed)
+    assert np.isfinite(filled).all()
+    np.testing.assert_allclose(filled[h // 2 - 5 : h // 2 + 5], zbuf[h // 2 - 5 : h // 2 + 5],
+                               rtol=0, atol=1e-6)  # fmt: skip
+    assert (filled[3] == 1.0).all()
+    assert fill_zbuf(zbuf) is zbuf  # nothing to fill: no copy
+
+    # a render whose z-buffer has holes still gives finite depth everywhere
+    real = world.client.getCameraImage
+
+    def with_holes(*a, **k):
+        out = list(real(*a, **k))
+        z = np.asarray(out[3], dtype=np.float32).reshape(h, w)
+        z[h // 2 - 5 : h // 2 + 5, 3 * w // 8 : 5 * w // 8] = np.nan
+        out[3] = z.ravel()
+        return tuple(out)
+
+    world.client.getCameraImage = with_holes
+    try:
+        f = cam.read(world)
+    finally:
+        world.client.getCameraImage = real
+    assert np.isfinite(f.depth_m).all()
+    assert f.depth_m[h // 2, w // 2] == pytest.approx(BOX[1] - 5.0 - 0.22, abs=0.03)
 
 
 def fire_scene(heat=True):

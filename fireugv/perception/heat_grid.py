@@ -77,8 +77,15 @@ class HeatGrid:
 
         Cells where pixels land vote with the pixels' largest probability. Cells the camera saw
         through low down (before each column's farthest low hit) vote "no fire": a fire there
-        would have blocked the view, so a fire that went out fades.
+        would have blocked the view, so a fire that went out fades. A pixel without a finite
+        depth is no return: it votes nothing. A non-finite probability is an error.
         """
+        if not np.isfinite(prob).all():
+            raise ValueError(
+                f"heat grid: the fire probability has {int(np.count_nonzero(~np.isfinite(prob)))} "
+                f"non-finite pixels of {prob.size}; the detector's input (thermal registration, "
+                "depth) carries NaN or inf"
+            )
         c, res = self.cfg, self.spec.resolution
         x, y, z, eye = self._points(depth_m, K, T_robot_cam, pose)
         # a pixel votes fire only if its neighbours agree: silhouette edges (thermal blur,

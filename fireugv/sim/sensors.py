@@ -22,7 +22,7 @@ from ..geometry import Pose2
 from ..types import CameraFrame, LidarScan, OdometryReading, ThermalFrame
 
 __all__ = ["CameraFrame", "LidarScan", "OdometryReading", "ThermalFrame", "Lidar2D", "RgbdCamera",
-           "ThermalCamera", "OwnRender", "RgbReprojection", "WheelOdometry"]  # fmt: skip
+           "ThermalCamera", "OwnRender", "RgbReprojection", "WheelOdometry", "fill_zbuf"]  # fmt: skip
 
 
 class Lidar2D:
@@ -82,6 +82,26 @@ def _extrinsics(x: float, y: float, z: float, pitch_deg: float) -> np.ndarray:
     return t
 
 
+def fill_zbuf(zbuf: np.ndarray) -> np.ndarray:
+    """The z-buffer (H, W) with its non-finite pixels filled; finite pixels are returned as they are.
+
+    PyBullet's TinyRenderer leaves NaN on a few faces at some poses (hundreds of pixels on one
+    wall). Each hole is filled along its row by linear interpolation between the nearest finite
+    pixels (the edge value past a row's last one). A z-buffer is affine in screen coordinates over
+    a plane, so a hole inside one face comes back exact. A row with no finite pixel is left at the
+    far plane (no return).
+    """
+    bad = ~np.isfinite(zbuf)
+    if not bad.any():
+        return zbuf
+    out = zbuf.copy()
+    cols = np.arange(zbuf.shape[1])
+    for r in np.flatnonzero(bad.any(axis=1)):
+        good = ~bad[r]
+        out[r, bad[r]] = np.interp(cols[bad[r]], cols[good], zbuf[r, good]) if good.any() else 1.0
+    return out
+
+
 class _PinholeRender:
     """Shared geometry of a camera on the robot: view/projection matrices and per-column bearings."""
 
@@ -115,7 +135,7 @@ class _PinholeRender:
             self.width, self.height, view, self.proj, renderer=p.ER_TINY_RENDERER, flags=flags,
             shadow=0,
         )  # fmt: skip
-        zbuf = np.asarray(zbuf, dtype=np.float32).reshape(self.height, self.width)
+        zbuf = fill_zbuf(np.asarray(zbuf, dtype=np.float32).reshape(self.height, self.width))
         depth = self.far * self.near / (self.far - (self.far - self.near) * zbuf)
         return (
             rgba,
