@@ -292,22 +292,23 @@ def test_clearance_keeps_the_path_to_the_middle_of_a_corridor():
     assert off_middle[0.0] > 0.2 and off_middle[0.6] < 0.1, off_middle
 
 
-def test_sight_from_stops_at_a_wall_and_leaves_out_the_points_own_base():
-    from fireugv.agent.viewpoints import sight_from
+def test_clear_lines_stop_at_a_wall_and_leave_out_the_targets_own_body():
+    from fireugv.agent.viewpoints import clear_lines
 
     spec = GridSpec(0.0, 0.0, 0.1, 40, 40)
     occ = np.zeros(spec.shape, bool)
     occ[:, 20] = True  # a wall at x = 2.0-2.1 m
-    occ[18:23, 14:17] = True  # something solid round the point itself
-    seen = sight_from(occ, spec, (1.55, 2.05), 1.5, clear=0.3)
-    xs, ys = spec.cell_centers()
-    near = np.hypot(xs[None, :] - 1.55, ys[:, None] - 2.05) <= 1.4
-    assert seen[near & (xs[None, :] < 1.95)].all(), "the wall's near side, its own base left out"
-    assert not seen[:, 20:].any(), "nothing on or past the wall"
-    assert not seen[~(np.hypot(xs[None, :] - 1.55, ys[:, None] - 2.05) <= 1.6)].any(), "nothing past the range"
-    kept = sight_from(occ, spec, (1.55, 2.05), 1.5)
-    assert kept.sum() < seen.sum() / 3, "without clear, its own base hides most of it"
-    assert sight_from(occ, spec, (9.0, 2.0), 1.5).all(), "off the grid: no restriction"
+    occ[18:23, 14:17] = True  # something solid round the target itself (x 1.4-1.7, y 1.8-2.3)
+    fire = (1.55, 2.05)
+    pts = np.array([[0.5, 2.05], [1.0, 3.5], [2.5, 2.05], [3.0, 1.0], [1.55, 3.9], [5.0, 2.05]])
+    seen = clear_lines(occ, spec, pts, fire, own=0.3)
+    assert seen.tolist() == [True, True, False, False, True, False], "the wall blocks, nothing else"
+    assert not clear_lines(occ, spec, pts[:2], fire, own=0.0).any(), "its own body blocks without own"
+    long = clear_lines(np.zeros(spec.shape, bool) | (np.arange(40) == 5)[None, :], spec,
+                       [(0.1, 0.1), (3.9, 3.9)], (3.9, 0.1), own=0.0)  # fmt: skip
+    assert long.tolist() == [False, True], "a line longer than 3 m is sampled all the way"
+    off = clear_lines(occ, spec, [(-3.0, 2.05)], (-1.0, 2.05), own=0.0)
+    assert off.tolist() == [True], "off the grid nothing blocks"
 
 
 def test_a_fire_across_a_wall_is_neither_sprayed_nor_driven_at_the_plan_goes_round():

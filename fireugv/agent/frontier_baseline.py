@@ -41,7 +41,7 @@ from ..geometry import wrap_angle
 from ..grid import GridSpec, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
-from .viewpoints import sight_from
+from .viewpoints import clear_lines
 
 FIRE_AHEAD = 0.3
 """[m] on the last stretch to a fire (``spray_distance: surface``) the front check looks this far
@@ -222,16 +222,10 @@ class FrontierBaseline:
 
     def _fire_in_sight(self, b: Belief, fire: tuple[float, float]) -> bool:
         """Whether the straight line from the robot to ``fire`` crosses no occupied cell of the
-        belief (``occupied_u8``), its first 0.15 m (the robot's own cell) and the fire's base
-        (``FIRE_BASE``) left out: spraying, or the last stretch straight at it, needs that line."""
-        p, f = np.array([b.pose.x, b.pose.y]), np.asarray(fire, dtype=np.float64)
-        length = float(np.hypot(*(f - p)))
-        if length <= FIRE_BASE + 0.15:
-            return True
-        t = np.arange(0.15, length - FIRE_BASE, b.spec.resolution / 3.0)
-        rc, inside = b.spec.world_to_cell(p + (f - p)[None, :] * (t / length)[:, None])
-        rc = rc[inside]
-        return not bool((b.occupancy[rc[:, 0], rc[:, 1]] >= self.cfg.occupied_u8).any())
+        belief (``occupied_u8``) but the fire's base (``FIRE_BASE``): spraying, or the last stretch
+        straight at it, needs that line."""
+        occupied = b.occupancy >= self.cfg.occupied_u8
+        return bool(clear_lines(occupied, b.spec, [(b.pose.x, b.pose.y)], fire, FIRE_BASE)[0])
 
     def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
         """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
@@ -360,7 +354,10 @@ class FrontierBaseline:
             reach = (self.cfg.spray_reach + 0.5) / spec.resolution  # the last stretch is direct
             goal = ((yy - gr) ** 2 + (xx - gc) ** 2 <= reach**2) & ~blocked
             if self.cfg.fire_sight:  # from where a straight line reaches it, not across a wall
-                goal &= sight_from(g.raw, spec, fire, reach * spec.resolution, clear=FIRE_BASE)
+                cells = np.argwhere(goal)
+                seen = clear_lines(b.occupancy >= self.cfg.occupied_u8, b.spec,
+                                   spec.cell_to_world(cells), fire, FIRE_BASE)  # fmt: skip
+                goal[cells[~seen, 0], cells[~seen, 1]] = False
             target = (gr, gc)
         else:
             known_free = ~blocked & ~unknown & ~door

@@ -42,7 +42,7 @@ from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import distance_field, path_to
 from .frontier_baseline import FrontierBaseline
-from .viewpoints import Viewpoint, best_viewpoint, view_gain, visible_cells
+from .viewpoints import Viewpoint, best_viewpoint, clear_lines, view_gain, visible_cells
 
 MAX_CANDIDATES = 200  # viewpoints scored per search: the nearest by path
 FACE_TOL = math.radians(15)  # [rad] a viewpoint's heading is faced within this
@@ -324,14 +324,8 @@ class HeuristicPolicy:
         """(n,) bool: whether the straight line from each of ``points`` (n, 2) [m] to the target
         fire's ``centre`` crosses no occupied cell but the fire's own (its hot cells and a cell round
         them): the spray's line of sight (a fire put out still stands in the way of one behind it)."""
-        res = b.spec.resolution
-        own = np.max(np.hypot(*(self._fire_cells - np.asarray(centre)).T)) + 1.5 * res
-        u = np.linspace(0.0, 1.0, max(2, int(3.0 / (res / 2))))[None, :, None]
-        samples = points[:, None, :] + u * (np.asarray(centre)[None, None, :] - points[:, None, :])
-        off_fire = np.hypot(*(samples - np.asarray(centre)).transpose(2, 0, 1)) > own
-        rc, inside = b.spec.world_to_cell(samples)
-        occupied = b.occupancy[rc[..., 0], rc[..., 1]] >= self.cfg.occupied_u8
-        return ~(occupied & inside & off_fire).any(axis=1)
+        own = np.max(np.hypot(*(self._fire_cells - np.asarray(centre)).T)) + 1.5 * b.spec.resolution
+        return clear_lines(b.occupancy >= self.cfg.occupied_u8, b.spec, points, centre, own)
 
     # ------------------------------------------------------------------ search
     def _search(self, b: Belief) -> None:

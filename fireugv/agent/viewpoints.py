@@ -22,7 +22,6 @@ import functools
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from ..geometry import wrap_angle
@@ -87,26 +86,21 @@ def visible_cells(occluder: np.ndarray, spec: GridSpec, point, heading: float, m
     return np.unique(rows * occluder.shape[1] + cols)
 
 
-def sight_from(occluder: np.ndarray, spec: GridSpec, point, max_range: float, clear: float = 0.0) -> np.ndarray:
-    """(H, W) bool over ``spec``: the cells within ``max_range`` [m] of ``point`` that a straight
-    line from it reaches before any ``occluder`` cell (``view_gain``'s ray cast round the full
-    circle, rays half a cell apart at ``max_range``), the point's own cell
-    included. Occluders within ``clear`` [m] of the point do not count (a fire's own solid base).
-    All True where ``point`` is off the grid: nothing to cast from."""
-    point = np.asarray(point, dtype=np.float64).reshape(1, 2)
-    rc, inside = spec.world_to_cell(point)
-    if not inside[0]:
-        return np.ones(occluder.shape, bool)
-    occ = occluder.astype(np.uint8)
-    if clear > 0:
-        cv2.circle(occ, (int(rc[0, 1]), int(rc[0, 0])), int(round(clear / spec.resolution)), 0, -1)
-    n_rays = max(72, int(math.ceil(4.0 * math.pi * max_range / spec.resolution)))
-    flat, open_, _, pad = _cast(occ.astype(bool), spec, point, max_range, n_rays)
-    rows, cols = _unpad(flat[0][open_[0]], occluder.shape, pad)
-    out = np.zeros(occluder.shape, bool)
-    out[rows, cols] = True
-    out[rc[0, 0], rc[0, 1]] = True
-    return out
+def clear_lines(occupied: np.ndarray, spec: GridSpec, points, target, own: float) -> np.ndarray:
+    """(n,) bool: whether the straight line from each of ``points`` (n, 2) [m] to ``target`` (x, y)
+    crosses no ``occupied`` cell ((H, W) bool over ``spec``) farther than ``own`` [m] from the target
+    (the target's own body: a fire's solid base and hot cells). A fire's line of sight: spraying
+    it, or a goal from which the water reaches it. The lines are sampled every half cell over the
+    longest of them (3 m's worth at least); samples off the grid do not block."""
+    res = spec.resolution
+    target = np.asarray(target, dtype=np.float64)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    longest = float(np.hypot(*(points - target).T).max(initial=0.0))
+    u = np.linspace(0.0, 1.0, max(2, int(max(3.0, longest) / (res / 2))))[None, :, None]
+    samples = points[:, None, :] + u * (target[None, None, :] - points[:, None, :])
+    off_target = np.hypot(*(samples - target).transpose(2, 0, 1)) > own
+    rc, inside = spec.world_to_cell(samples)
+    return ~(occupied[rc[..., 0], rc[..., 1]] & inside & off_target).any(axis=1)
 
 
 def _cast(occluder, spec: GridSpec, points: np.ndarray, max_range: float, n_rays: int):
