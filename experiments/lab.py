@@ -7,10 +7,13 @@ fresh clone the run is gone with the clone. ``keep(run, dest)`` copies what the 
 scripts read from a finished run (its config, logs, learning curve and ``best.pt``, the policy its
 periodic evaluation on maps/val chose, its weights in half precision) and writes ``record.json`` with the steps it was trained to
 and its budget, so that ``experiments/main_result.py`` and ``ship_policy.py`` read it like the run.
+
+``learning_curves`` draws runs' train.csv / eval.csv side by side.
 """
 
 from __future__ import annotations
 
+import csv
 import json
 import shutil
 from pathlib import Path
@@ -27,6 +30,44 @@ def held_out(maps: str | Path) -> bool:
     a ``test`` folder) and anything under a ``holdout`` folder."""
     parts = Path(maps).parts
     return "test" in parts or "holdout" in parts
+
+
+CURVES = (("train.csv", "ep_return", "episode return (last 20)"),
+          ("train.csv", "ext_rate", "all fires out (last 20)"),
+          ("train.csv", "nav_rate", "fire reached (last 20)"),
+          ("eval.csv", "ext_success", "maps/val extinguishing (periodic)"))  # fmt: skip
+"""(log, column, title) of each panel of ``learning_curves``"""
+
+
+def log_rows(path: str | Path) -> list[dict]:
+    """The rows of a run's CSV log (train.csv, eval.csv)."""
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def learning_curves(runs: list[tuple[Path, str | None, str, float]], path: Path) -> None:
+    """One PNG at ``path``: each ``(run folder, legend label or None, colour, line width)``'s
+    ``CURVES`` against env steps (a run without eval.csv leaves that panel out)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from fireugv.figures import save_figure
+
+    fig, axes = plt.subplots(1, len(CURVES), figsize=(16, 3.6))
+    for ax, (log, col, title) in zip(axes, CURVES):
+        for folder, label, colour, lw in runs:
+            if (folder / log).is_file():
+                r = log_rows(folder / log)
+                ax.plot([int(x["step"]) for x in r], [float(x[col]) for x in r], color=colour, lw=lw,
+                        label=label)  # fmt: skip
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("env steps")
+    axes[0].legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    save_figure(fig, path, dpi=110)
+    plt.close(fig)
 
 
 def trained_steps(folder: str | Path) -> tuple[int, int] | None:

@@ -16,48 +16,23 @@ episodes for all) and copies the run's small files (config, meta, train.csv, eva
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from fireugv.figures import save_figure
-
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def rows(path: Path) -> list[dict]:
-    with open(path) as fh:
-        return list(csv.DictReader(fh))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from lab import learning_curves, log_rows  # noqa: E402
 
 
 def plot(run: Path, baseline: list[Path], out: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
-    panels = (("train.csv", "ep_return", "episode return (last 20)"),
-              ("train.csv", "ext_rate", "all fires out (last 20)"),
-              ("train.csv", "nav_rate", "fire reached (last 20)"),
-              ("eval.csv", "ext_success", "maps/val extinguishing (6 episodes)"))  # fmt: skip
-    for ax, (log, col, title) in zip(axes, panels):
-        for i, b in enumerate(baseline):
-            r = rows(b / log)
-            ax.plot([int(x["step"]) for x in r], [float(x[col]) for x in r], color="0.6", lw=1,
-                    label="baseline seeds (lockstep, camera every step)" if i == 0 else None)  # fmt: skip
-        r = rows(run / log)
-        ax.plot([int(x["step"]) for x in r], [float(x[col]) for x in r], color="C3", lw=1.5,
-                label="this run (learner thread, training camera period 2)")  # fmt: skip
-        ax.set_title(title, fontsize=10)
-        ax.set_xlabel("env steps")
-    axes[0].legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    save_figure(fig, out / "curves.png", dpi=110)
-    plt.close(fig)
+    runs = [(b, "baseline seeds (lockstep, camera every step)" if i == 0 else None, "0.6", 1.0)
+            for i, b in enumerate(baseline)]  # fmt: skip
+    runs.append((run, "this run (learner thread, training camera period 2)", "C3", 1.5))
+    learning_curves(runs, out / "curves.png")
 
 
 def main() -> None:
@@ -81,7 +56,7 @@ def main() -> None:
     policies = [str(run / "best.pt")] + [str(b / "best.pt") for b in baseline]
     res = evaluate(policies, str(ROOT / "maps" / "val"), args.val_episodes, 0, out / "val",
                    workers=args.workers, progress=False)  # fmt: skip
-    tr = rows(out / "train.csv")
+    tr = log_rows(out / "train.csv")
     learning = [float(r["steps_per_s"]) for r in tr if int(r["step"]) > 5_000]
     lines = ["# A 300k-step run of the main config on the default training loop", "",
              f"Written by `python experiments/train_300k.py --run {args.run}`; the run's command is in "

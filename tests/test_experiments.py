@@ -477,3 +477,32 @@ def test_the_bc_gate_generates_train_kind_layouts_and_refuses_held_out_maps(tmp_
     with pytest.raises(SystemExit):
         gate["main"](["--train-maps", str(ROOT / "maps" / "test"), "--out", str(tmp_path)])
     assert "--train-maps" in capsys.readouterr().err
+
+
+def pair_script(*args: str, monkeypatch) -> None:
+    monkeypatch.setattr(sys, "argv", ["learner_pair.py", *args])
+    runpy.run_path(str(ROOT / "experiments" / "learner_pair.py"), run_name="__main__")
+
+
+def test_learner_pair_trains_both_runs_and_compares_them(tmp_path, monkeypatch):
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
+    config = preset(tmp_path, "tiny", maps, eval_every=30, eval_episodes=1)
+    out, runs = tmp_path / "pair", tmp_path / "runs"
+    args = ["--config", config, "--set", "learner.bf16=true", "--steps", "60", "--val-maps", str(maps),
+            "--val-episodes", "2", "--workers", "1", "--runs", str(runs), "--out", str(out)]  # fmt: skip
+    pair_script(*args, monkeypatch=monkeypatch)
+    pair = json.loads((out / "pair.json").read_text())
+    assert pair["set"] == ["learner.bf16=true"] and math.isfinite(pair["ratio"]) and pair["ratio"] > 0
+    assert set(pair["val"]) == set(pair["steps_per_s"]) and len(pair["val"]) == 2
+    a, b = (yaml.safe_load((out / k / "config.yaml").read_text()) for k in "ab")
+    assert a["learner"]["bf16"] is False and b["learner"]["bf16"] is True, "only B has the change"
+    assert {k: v for k, v in a.items() if k != "learner"} == {k: v for k, v in b.items() if k != "learner"}
+    assert (out / "curves.png").is_file() and "Fisher" in (out / "README.md").read_text()
+    # given again, both finished runs are kept as they are (resumed at their last step)
+    before = (runs / "a" / "train.csv").read_text()
+    pair_script(*args, monkeypatch=monkeypatch)
+    assert (runs / "a" / "train.csv").read_text() == before
+    with pytest.raises(SystemExit, match="held-out"):
+        pair_script(*args[:-6], "--val-maps", "maps/test", "--out", str(out), monkeypatch=monkeypatch)
