@@ -65,13 +65,13 @@ ROOT = Path(__file__).resolve().parents[1]
 PROTOCOL_STEPS, PROTOCOL_LEARNING_STARTS = 300_000, 5_000
 # name -> (LearnerConfig fields, torch threads, extra Adam keywords: benchmark-only, marked *)
 VARIANTS = {
-    "fp32 (default)": ({}, 1, {}),
-    "bf16": ({"bf16": True}, 1, {}),
-    "channels_last": ({"channels_last": True}, 1, {}),
+    "fp32": ({"bf16": False}, 1, {}),
+    "bf16 (default)": ({"bf16": True}, 1, {}),
+    "channels_last": ({"bf16": False, "channels_last": True}, 1, {}),
     "bf16 + channels_last": ({"bf16": True, "channels_last": True}, 1, {}),
-    "compile": ({"compile": True}, 1, {}),
-    "threads 2": ({"threads": 2}, 2, {}),
-    "unfused Adam*": ({}, 1, {"adam": {"fused": False}}),
+    "compile": ({"bf16": False, "compile": True}, 1, {}),
+    "threads 2": ({"bf16": False, "threads": 2}, 2, {}),
+    "unfused Adam*": ({"bf16": False}, 1, {"adam": {"fused": False}}),
     "bf16, fp32 target*": ({"bf16": True}, 1, {"target": "float32"}),
 }
 QUICK = dict(capacity=2_000, sample_calls=50, updates=2, rounds=2, learn_updates=5, compile=False,
@@ -233,8 +233,8 @@ def bench_learner(updates: int, rounds: int, learn_updates: int, seed: int, comp
 
 
 def _learner_rows(rows: dict, rates: dict) -> dict:
-    base = rows.get("fp32 (default)", {})
-    fp32_rate = float(np.median(rates["fp32 (default)"])) if "fp32 (default)" in rates else None
+    base = rows.get("fp32", {})
+    fp32_rate = float(np.median(rates["fp32"])) if "fp32" in rates else None
     for name, rate in rates.items():
         row = rows[name]
         row["updates_per_s"] = float(np.median(rate))
@@ -244,7 +244,7 @@ def _learner_rows(rows: dict, rates: dict) -> dict:
             row["loss_vs_fp32"] = row["loss_last"] / base["loss_last"]
             row["learns"] = bool(row["loss_last"] < 0.5 * row["loss_first"]
                                  and row["loss_last"] <= 1.5 * base["loss_last"])  # fmt: skip
-    if "compile" in rates and "fp32 (default)" in rows:
+    if "compile" in rates and "fp32" in rows:
         rows["compile"]["compile_s"] = rows["compile"]["first_update_s"] - base["first_update_s"]
     return rows
 
@@ -770,7 +770,7 @@ def table(res: dict) -> str:
         s = res["settings"]
         lines += ["## Training loop (`Trainer`, PER, evaluation off)", "",
                   f"{s['train_steps']} env steps, learning_starts {s['train_learning_starts']}, train_freq 4, "
-                  "fp32 learner on 1 thread; the protocol's minutes extrapolate 5,000 warm-up and 295,000 "
+                  "the config's learner (bf16 where the CPU has it) on 1 thread; the protocol's minutes extrapolate 5,000 warm-up and 295,000 "
                   "learning steps from the rates here (periodic evaluation and checkpoints not included).", ""]  # fmt: skip
         lines += _table_runs({f"fireugv per, {r['n_envs']} worker(s)": r for r in res["train"]}) + [
             ""

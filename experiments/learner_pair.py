@@ -1,16 +1,16 @@
 """Two training runs of the main config that differ in one speed option, same seed, one after the
 other: is the option's learning the same, and how much faster is it?
 
-    python experiments/learner_pair.py --set learner.bf16=true --steps 100000 \
-        --out results/bf16_pair [--runs runs/bf16_pair] [--val-episodes 30]
+    python experiments/learner_pair.py --a-set learner.bf16=false --set learner.bf16=true \
+        --steps 100000 --out results/bf16_pair [--runs runs/bf16_pair] [--val-episodes 30]
 
-Run A is ``--config`` (default ``configs/main.yaml``) as it is, run B the same with ``--set``
-applied (``section.field=value``, YAML values). Both train ``--steps`` env steps from seed
+Run A is ``--config`` (default ``configs/main.yaml``) with ``--a-set`` applied (none by default),
+run B the same with ``--set`` (``section.field=value``, YAML values). Both train ``--steps`` env steps from seed
 ``--seed`` on the default loop (periodic maps/val evaluation every ``train.eval_every``), in
 ``--runs`` (default ``runs/<--out's name>/a`` and ``b``; a killed run resumes from its checkpoint
 when the command is given again). Writes ``--out/curves.png`` (episode return, extinguishing and
 navigation rate of the last 20 training episodes, the periodic maps/val extinguishing success: A
-and B overlaid), ``--out/README.md`` (wall time and learning-phase steps/s of each, their ratio,
+and B overlaid), ``--out/README.md`` (the learning-phase steps/s of each and their ratio,
 and each run's final policy on ``--val-episodes`` episodes of ``--val-maps`` with 95 % intervals
 and Fisher's exact test of the difference), ``--out/pair.json``, and each run's config and logs in
 ``--out/a`` and ``--out/b``.
@@ -47,6 +47,12 @@ def train(config: Path, folder: Path, overrides: dict, steps: int, seed: int) ->
     return time.perf_counter() - t0
 
 
+def shown(path: str) -> str:
+    """``path`` relative to the repository when it lies inside it."""
+    p = Path(path).resolve()
+    return str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(path)
+
+
 def learning_rate(folder: Path, after: int) -> float:
     """Harmonic mean of train.csv's steps/s over the windows past ``after`` (equal windows; all of
     them if none is past it)."""
@@ -59,6 +65,7 @@ def learning_rate(folder: Path, after: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--set", action="append", required=True, help="run B's change: section.field=value")
+    ap.add_argument("--a-set", action="append", default=[], help="run A's change (default: none)")
     ap.add_argument("--config", default=str(ROOT / "configs" / "main.yaml"), help="run A's config")
     ap.add_argument("--val-maps", default=str(ROOT / "maps" / "val"))
     ap.add_argument("--steps", type=int, default=100_000)
@@ -72,14 +79,15 @@ def main() -> None:
     if held_out(args.val_maps):
         raise SystemExit(f"--val-maps {args.val_maps}: a held-out set; compare on maps/val")
     try:
-        change = dotted_overrides(args.set)
+        changes = dotted_overrides(args.a_set), dotted_overrides(args.set)
     except ConfigError as e:
         raise SystemExit(str(e)) from e
     out = Path(args.out)
     base = Path(args.runs) if args.runs else ROOT / "runs" / out.name
-    runs = {f"A: {Path(args.config).name}": base / "a", f"B: + {', '.join(args.set)}": base / "b"}
+    a_name = f"A: {Path(args.config).name}" + (f" + {', '.join(args.a_set)}" if args.a_set else "")
+    runs = {a_name: base / "a", f"B: {Path(args.config).name} + {', '.join(args.set)}": base / "b"}
     walls = {}
-    for (name, folder), overrides in zip(runs.items(), ({}, change)):
+    for (name, folder), overrides in zip(runs.items(), changes):
         walls[name] = train(Path(args.config), folder, overrides, args.steps, args.seed)
         print(f"{name}: trained in {walls[name]:.0f} s", flush=True)
     out.mkdir(parents=True, exist_ok=True)
@@ -103,12 +111,13 @@ def main() -> None:
     starts = load_run_config(Path(args.config)).train.learning_starts
     rate = {name: learning_rate(folder, starts) for name, folder in runs.items()}
     (a, ra), (b, rb) = rate.items()
+    flags = " ".join([f"--a-set {x}" for x in args.a_set] + [f"--set {x}" for x in args.set])
     lines = [f"# Learning with and without `{', '.join(args.set)}`", "",
-             f"Written by `python experiments/learner_pair.py {' '.join('--set ' + s for s in args.set)} "
-             f"--steps {args.steps} --seed {args.seed} --out {args.out}` (run A: `{args.config}`): the two runs one after the other "
+             f"Written by `python experiments/learner_pair.py {flags} "
+             f"--steps {args.steps} --seed {args.seed} --out {args.out}` (run A: `{shown(args.config)}`): the two runs one after the other "
              "on this machine, the same seed, the default training loop.", "",
-             "| run | wall s (training and its periodic evaluations) | learning-phase steps/s |", "|---|---:|---:|"]  # fmt: skip
-    lines += [f"| {name} | {walls[name]:.0f} | {rate[name]:.1f} |" for name in runs]
+             "| run | learning-phase steps/s (train.csv's windows past learning_starts) |", "|---|---:|"]  # fmt: skip
+    lines += [f"| {name} | {rate[name]:.1f} |" for name in runs]
     lines += ["", f"B / A learning-phase steps/s: **{rb / ra:.2f}x**.", "", "![curves](curves.png)", "",
               f"Each run's final policy on {args.val_episodes} maps/val episodes (balanced protocol, the same "
               "episodes for both):", "",
@@ -128,8 +137,8 @@ def main() -> None:
               f"extinguishing p = {tests['ext_success']:.2f}."]  # fmt: skip
     (out / "README.md").write_text("\n".join(lines) + "\n")
     (out / "pair.json").write_text(json.dumps({
-        "set": args.set, "steps": args.steps, "seed": args.seed, "wall_s": walls, "steps_per_s": rate,
-        "ratio": rb / ra, "fisher_p": tests,
+        "set": args.set, "a_set": args.a_set, "steps": args.steps, "seed": args.seed, "wall_s": walls, "steps_per_s": rate,
+        "ratio": rb / ra, "fisher_p": tests,  # wall_s: this command's training time per run
         "val": {name: {k: res[p][k] for k in ("nav_success", "ext_success", "nav_success_ci", "ext_success_ci",
                                             "collisions_per_episode")} for name, p in zip(runs, policies)},
     }, indent=1))  # fmt: skip

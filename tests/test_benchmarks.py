@@ -93,9 +93,9 @@ def test_bench_agent_runs_quick(tmp_path):
     res = bench_agent.run(parts=("learner", "train"), **quick)
     rows = res["learner"]["variants"]
     assert rows["compile"] == {"skipped": "--no-compile"}
-    for name in ("fp32 (default)", "bf16", "channels_last", "threads 2", "unfused Adam*"):
+    for name in ("fp32", "bf16 (default)", "channels_last", "threads 2", "unfused Adam*"):
         assert rows[name]["updates_per_s"] > 0
-        assert abs(rows[name]["loss_first"] - rows["fp32 (default)"]["loss_first"]) < 0.05
+        assert abs(rows[name]["loss_first"] - rows["fp32"]["loss_first"]) < 0.05
     # ONEDNN_VERBOSE lists the kernels of an update; a bf16 one runs oneDNN only on a CPU with bf16
     # instructions (AVX-512 BF16, AMX: the project's usual machine; an AVX2 EPYC lists none)
     assert res["learner"]["onednn_fp32"] or res["learner"]["onednn_bf16"]
@@ -105,7 +105,7 @@ def test_bench_agent_runs_quick(tmp_path):
     assert run["steps"] >= quick["train_steps"] and run["updates"] > 0
     assert run["learning_steps_per_s"] > 0 and run["protocol_minutes"] > 0
     text = bench_agent.table(res)
-    assert "| fp32 (default) |" in text and "| fireugv per, 1 worker(s) |" in text
+    assert "| bf16 (default) |" in text and "| fireugv per, 1 worker(s) |" in text
     out = tmp_path / "b.json"
     bench_agent.main(
         ["--quick", "--parts", "replay", "--json", str(out), "--out", str(tmp_path / "b.md")]

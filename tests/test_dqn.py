@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import torch
 
+import fireugv.agent.dqn as dqn_module
 from fireugv.agent.dqn import DQNLearner, obs_to_arrays
 from fireugv.agent.networks import QNetwork, conv_out
 from fireugv.agent.replay import make_replay
@@ -82,18 +83,19 @@ def test_learner_fits_a_one_step_reward():
     assert np.abs(q[:, 0] - 1).mean() < 0.2
 
 
-@pytest.mark.parametrize("speed", [LearnerConfig(bf16=True), LearnerConfig(channels_last=True)])
+@pytest.mark.parametrize("speed", [LearnerConfig(bf16=True), LearnerConfig(bf16=False, channels_last=True)])
 def test_speed_options_compute_the_same_q_values(speed):
     g = np.random.default_rng(1).integers(0, 256, (8, 2, 64, 64), dtype=np.uint8)
     v = np.zeros((8, 2), np.float32)
-    ref = DQNLearner(DQNConfig(), seed=3).q_values(g, v)
+    ref = DQNLearner(DQNConfig(), LearnerConfig(bf16=False), seed=3).q_values(g, v)
     other = DQNLearner(DQNConfig(), speed, seed=3).q_values(g, v)
     assert np.allclose(ref, other, atol=2e-2 if speed.bf16 else 1e-5)
 
 
-def test_bf16_target_kept_in_bf16_gives_the_updates_autocast_gives():
+def test_bf16_target_kept_in_bf16_gives_the_updates_autocast_gives(monkeypatch):
     """With bf16 the target network's weights are stored in bf16 (autocast would cast them at every
     forward): the updates are the ones an fp32-stored target under autocast gives, bit for bit."""
+    monkeypatch.setattr(dqn_module, "bf16_native", lambda device: True)  # emulated where it is not
     batches = [_batch(seed=s).sample(32) for s in range(3)]
     kept = DQNLearner(DQNConfig(), LearnerConfig(bf16=True), seed=3)
     cast = DQNLearner(DQNConfig(), LearnerConfig(bf16=True), seed=3)
@@ -107,6 +109,23 @@ def test_bf16_target_kept_in_bf16_gives_the_updates_autocast_gives():
             assert next(kept.target.parameters()).dtype == torch.bfloat16
     for p, q in zip(kept.net.parameters(), cast.net.parameters()):
         assert torch.equal(p, q)
+
+
+def test_bf16_only_where_the_device_has_it_and_acting_in_fp32(monkeypatch):
+    g = np.random.default_rng(2).integers(0, 256, (4, 2, 64, 64), dtype=np.uint8)
+    v = np.zeros((4, 2), np.float32)
+    monkeypatch.setattr(dqn_module, "bf16_native", lambda device: True)
+    bf = DQNLearner(DQNConfig(), LearnerConfig(bf16=True), seed=3)
+    fp = DQNLearner(DQNConfig(), LearnerConfig(bf16=False), seed=3)
+    assert bf.bf16 and not fp.bf16
+    assert np.array_equal(bf.q_values(g, v), fp.q_values(g, v)), "acting is fp32 either way"
+    b = _batch().sample(32)
+    assert bf.update(b)["loss"] != fp.update(b)["loss"], "the update is not"
+    monkeypatch.setattr(dqn_module, "bf16_native", lambda device: False)
+    no = DQNLearner(DQNConfig(), LearnerConfig(bf16=True), seed=3)
+    assert not no.bf16 and next(no.target.parameters()).dtype == torch.float32
+    assert no.update(b)["loss"] == DQNLearner(DQNConfig(), LearnerConfig(bf16=False), seed=3).update(b)["loss"]
+    assert isinstance(dqn_module.bf16_native(torch.device("cpu")), bool)
 
 
 def test_double_dqn_target_uses_the_online_argmax():

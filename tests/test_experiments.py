@@ -490,11 +490,12 @@ def test_learner_pair_trains_both_runs_and_compares_them(tmp_path, monkeypatch):
     (maps / "tiny.yaml").write_text(yaml.safe_dump(TINY_MAP))
     config = preset(tmp_path, "tiny", maps, eval_every=30, eval_episodes=1)
     out, runs = tmp_path / "pair", tmp_path / "runs"
-    args = ["--config", config, "--set", "learner.bf16=true", "--steps", "60", "--val-maps", str(maps),
+    args = ["--config", config, "--a-set", "learner.bf16=false", "--set", "learner.bf16=true", "--steps", "60", "--val-maps", str(maps),
             "--val-episodes", "2", "--workers", "1", "--runs", str(runs), "--out", str(out)]  # fmt: skip
     pair_script(*args, monkeypatch=monkeypatch)
     pair = json.loads((out / "pair.json").read_text())
-    assert pair["set"] == ["learner.bf16=true"] and math.isfinite(pair["ratio"]) and pair["ratio"] > 0
+    assert pair["set"] == ["learner.bf16=true"] and pair["a_set"] == ["learner.bf16=false"]
+    assert math.isfinite(pair["ratio"]) and pair["ratio"] > 0
     assert set(pair["val"]) == set(pair["steps_per_s"]) and len(pair["val"]) == 2
     a, b = (yaml.safe_load((out / k / "config.yaml").read_text()) for k in "ab")
     assert a["learner"]["bf16"] is False and b["learner"]["bf16"] is True, "only B has the change"

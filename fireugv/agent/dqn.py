@@ -58,6 +58,19 @@ def resolve_device(name: str) -> torch.device:
     return dev
 
 
+def bf16_native(device: torch.device) -> bool:
+    """Whether ``device`` computes bf16 natively: a CUDA GPU with bf16, or a CPU whose oneDNN has
+    bf16 kernels (AVX-512 BF16, AMX). Elsewhere bf16 autocast is emulated, slower than fp32."""
+    if device.type == "cuda":
+        return bool(torch.cuda.is_bf16_supported())
+    if device.type != "cpu":
+        return False
+    try:
+        return bool(torch.backends.mkldnn.is_available() and torch.ops.mkldnn._is_mkldnn_bf16_supported())
+    except (AttributeError, RuntimeError):  # a torch build without the probe
+        return False
+
+
 class DQNLearner:
     """The online and target Q-networks of ``cfg`` over the observation ``obs_cfg`` describes
     (default: the paper's), their optimiser, and the shield acting and the targets obey."""
@@ -73,7 +86,8 @@ class DQNLearner:
             self.net = q_network(cfg, self.obs_cfg, n_actions)
         self.net.to(self.device)
         self.target = copy.deepcopy(self.net).requires_grad_(False)
-        if self.speed.bf16:
+        self.bf16 = self.speed.bf16 and bf16_native(self.device)  # what the forward passes use
+        if self.bf16:
             # autocast casts every weight to bf16 at every forward; the target's change only at a
             # sync, so it keeps them in bf16: the same numbers, one cast per sync, not per update
             self.target.to(torch.bfloat16)
@@ -96,7 +110,8 @@ class DQNLearner:
         ``fireugv.learner_thread``)."""
         net = self._net if net is None else net
         device = next(net.parameters()).device
-        with torch.no_grad(), self._autocast(device):
+        with torch.no_grad():  # fp32, as a policy file evaluates: bf16 autocast would cast every
+            # weight per call, twice an fp32 batch-2 forward's time on the CPU
             return net(*self._tensors(grid, vector, device)).float().cpu().numpy()
 
     def act(self, grid: np.ndarray, vector: np.ndarray, epsilon: float,
@@ -194,11 +209,9 @@ class DQNLearner:
             return t
         return t.pin_memory().to(device, non_blocking=True)
 
-    def _autocast(self, device: torch.device | None = None):
-        if self.speed.bf16:
-            return torch.autocast(
-                (self.device if device is None else device).type, dtype=torch.bfloat16
-            )
+    def _autocast(self):
+        if self.bf16:
+            return torch.autocast(self.device.type, dtype=torch.bfloat16)
         return nullcontext()
 
 
