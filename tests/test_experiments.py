@@ -507,3 +507,10 @@ def test_learner_pair_trains_both_runs_and_compares_them(tmp_path, monkeypatch):
     assert (runs / "a" / "train.csv").read_text() == before
     with pytest.raises(SystemExit, match="held-out"):
         pair_script(*args[:-6], "--val-maps", "maps/test", "--out", str(out), monkeypatch=monkeypatch)
+
+
+def test_loop_options_reads_overrides_and_the_switch_interval():
+    parse = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "loop_options.py"))["parse"]
+    assert parse("learner.threads=2,train.collectors=1") == ({"learner": {"threads": 2}, "train": {"collectors": 1}}, None)
+    assert parse("switch_interval=0.0005") == ({}, 0.0005)
+    assert parse("learner.bf16=false,switch_interval=0.001") == ({"learner": {"bf16": False}}, 0.001)
