@@ -128,6 +128,8 @@ def main() -> None:
         lines.append(f"| {name} | {100 * r['nav_success']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] | "
                      f"{100 * r['ext_success']:.0f} % [{100 * elo:.0f}, {100 * ehi:.0f}] | "
                      f"{r['collisions_per_episode']:.2f} |")  # fmt: skip
+    # Fisher's exact test, not evaluate.compare's chi-square: a few successes in 30 (expected
+    # counts under 5) are outside the chi-square's approximation
     n = args.val_episodes
     tests = {}
     for key in ("nav_success", "ext_success"):

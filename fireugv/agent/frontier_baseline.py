@@ -224,8 +224,8 @@ class FrontierBaseline:
         """Whether the straight line from the robot to ``fire`` crosses no occupied cell of the
         belief (``occupied_u8``) but the fire's base (``FIRE_BASE``): spraying, or the last stretch
         straight at it, needs that line."""
-        occupied = b.occupancy >= self.cfg.occupied_u8
-        return bool(clear_lines(occupied, b.spec, [(b.pose.x, b.pose.y)], fire, FIRE_BASE)[0])
+        pose = [(b.pose.x, b.pose.y)]
+        return bool(clear_lines(b.occupancy, b.spec, pose, fire, FIRE_BASE, at=self.cfg.occupied_u8)[0])
 
     def _sprayed_enough(self, fire: tuple[float, float]) -> bool:
         """Count a SPRAY at ``fire``; True (and ``fire`` taken for out) once it had its patience."""
@@ -355,8 +355,8 @@ class FrontierBaseline:
             goal = ((yy - gr) ** 2 + (xx - gc) ** 2 <= reach**2) & ~blocked
             if self.cfg.fire_sight:  # from where a straight line reaches it, not across a wall
                 cells = np.argwhere(goal)
-                seen = clear_lines(b.occupancy >= self.cfg.occupied_u8, b.spec,
-                                   spec.cell_to_world(cells), fire, FIRE_BASE)  # fmt: skip
+                seen = clear_lines(b.occupancy, b.spec, spec.cell_to_world(cells), fire, FIRE_BASE,
+                                   at=self.cfg.occupied_u8)  # fmt: skip
                 goal[cells[~seen, 0], cells[~seen, 1]] = False
             target = (gr, gc)
         else:

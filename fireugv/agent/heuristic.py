@@ -325,7 +325,7 @@ class HeuristicPolicy:
         fire's ``centre`` crosses no occupied cell but the fire's own (its hot cells and a cell round
         them): the spray's line of sight (a fire put out still stands in the way of one behind it)."""
         own = np.max(np.hypot(*(self._fire_cells - np.asarray(centre)).T)) + 1.5 * b.spec.resolution
-        return clear_lines(b.occupancy >= self.cfg.occupied_u8, b.spec, points, centre, own)
+        return clear_lines(b.occupancy, b.spec, points, centre, own, at=self.cfg.occupied_u8)
 
     # ------------------------------------------------------------------ search
     def _search(self, b: Belief) -> None:

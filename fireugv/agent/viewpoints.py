@@ -86,12 +86,14 @@ def visible_cells(occluder: np.ndarray, spec: GridSpec, point, heading: float, m
     return np.unique(rows * occluder.shape[1] + cols)
 
 
-def clear_lines(occupied: np.ndarray, spec: GridSpec, points, target, own: float) -> np.ndarray:
+def clear_lines(occupied: np.ndarray, spec: GridSpec, points, target, own: float, at=None) -> np.ndarray:
     """(n,) bool: whether the straight line from each of ``points`` (n, 2) [m] to ``target`` (x, y)
-    crosses no ``occupied`` cell ((H, W) bool over ``spec``) farther than ``own`` [m] from the target
-    (the target's own body: a fire's solid base and hot cells). A fire's line of sight: spraying
-    it, or a goal from which the water reaches it. The lines are sampled every half cell over the
-    longest of them (3 m's worth at least); samples off the grid do not block."""
+    crosses no occupied cell of the (H, W) grid over ``spec`` farther than ``own`` [m] from the
+    target (the target's own body: a fire's solid base and hot cells). ``occupied`` is a bool grid,
+    or with ``at`` a grid whose cells at or above ``at`` are occupied (compared at the samples
+    only, not over the whole grid). A fire's line of sight: spraying it, or a goal from which the
+    water reaches it. The lines are sampled every half cell over the longest of them (3 m's worth
+    at least); samples off the grid do not block."""
     res = spec.resolution
     target = np.asarray(target, dtype=np.float64)
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
@@ -100,7 +102,10 @@ def clear_lines(occupied: np.ndarray, spec: GridSpec, points, target, own: float
     samples = points[:, None, :] + u * (target[None, None, :] - points[:, None, :])
     off_target = np.hypot(*(samples - target).transpose(2, 0, 1)) > own
     rc, inside = spec.world_to_cell(samples)
-    return ~(occupied[rc[..., 0], rc[..., 1]] & inside & off_target).any(axis=1)
+    hit = occupied[rc[..., 0], rc[..., 1]]
+    if at is not None:
+        hit = hit >= at
+    return ~(hit & inside & off_target).any(axis=1)
 
 
 def _cast(occluder, spec: GridSpec, points: np.ndarray, max_range: float, n_rays: int):
