@@ -386,6 +386,7 @@ def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: 
             "collector_wait_ms": max(0.0, wall_ms - env_ms / collectors),
             "learner_wait_ms": max(0.0, wall_ms - learn_ms) if t.overlap else float("nan"),
             "bound_steps_per_s": 1e3 / bound_ms, "vs_bound": (1e3 / bound_ms) / sps,
+            "cpu_busy": mean("cpu_busy") if "cpu_busy" in rows[0] else float("nan"),
             "protocol_minutes": PROTOCOL_STEPS / sps / 60}  # fmt: skip
 
 
@@ -718,16 +719,19 @@ def _table_profile(res: dict) -> list[str]:
              "last column); the parts from train.csv's windows after the first learning one. Per env step [ms]: "
              "the env where it runs (its worker, the A* demonstrator included), the learner (per update, and per "
              "env step wherever it runs), the loop's own acting and storing, and what each side waits for the "
-             "other. Bound: `max(env, learner / train_freq)`, the env on one core and the learner on the other.",
+             "other. Bound: `max(env, learner / train_freq)`, the env on one core and the learner on the other. "
+             "CPU busy: the machine's cores in use over those windows (`/proc/stat`, whoever ran on them).",
              "", "| layout | collectors | steps/s | env ms | learner ms / update | learner ms | act + add ms | "
-             "loop waits ms | a collector waits ms | learner waits ms | bound steps/s | bound / steps/s | 300k min | "
-             "every run steps/s |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]  # fmt: skip
+             "loop waits ms | a collector waits ms | learner waits ms | bound steps/s | bound / steps/s | CPU busy | "
+             "300k min | every run steps/s |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]  # fmt: skip
     for name, r in res["profile"].items():
         runs = ", ".join(f"{x:.0f}" for x in r["rounds_steps_per_s"])
         lines.append(f"| {name} | {r['collectors']} | {r['steps_per_s']:.1f} | {r['env_ms']:.2f} | "
                      f"{r['learn_ms_per_update']:.1f} | {r['learn_ms']:.2f} | {r['act_add_ms']:.2f} | "
                      f"{r['loop_wait_ms']:.2f} | {r['collector_wait_ms']:.2f} | {r['learner_wait_ms']:.2f} | "
-                     f"{r['bound_steps_per_s']:.0f} | {r['vs_bound']:.2f}x | {r['protocol_minutes']:.0f} | {runs} |")  # fmt: skip
+                     f"{r['bound_steps_per_s']:.0f} | {r['vs_bound']:.2f}x | {100 * r.get('cpu_busy', float('nan')):.0f} % | "
+                     f"{r['protocol_minutes']:.0f} | {runs} |")  # fmt: skip
     return lines
 
 

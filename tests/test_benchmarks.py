@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 import numpy as np
@@ -178,6 +179,7 @@ def test_bench_agent_profiles_each_layout_and_device_check_reports_the_cpu(tmp_p
     for r in res["profile"].values():
         assert r["steps_per_s"] > 0 and r["env_ms"] > 0 and r["learn_ms_per_update"] > 0
         assert r["bound_steps_per_s"] > 0 and r["vs_bound"] > 0
+        assert not os.path.exists("/proc/stat") or 0.0 < r["cpu_busy"] <= 1.0
     text = bench_agent.table(res)
     assert "| learner thread, a worker per env |" in text and "bound / steps/s" in text
     out = subprocess.run(["bash", str(ROOT / "benchmarks" / "device_check.sh"), "1000", str(tmp_path / "dc")],

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import os
 
 import numpy as np
 import pytest
@@ -346,6 +347,10 @@ def test_lockstep_runs_are_reproducible_and_every_layout_logs_its_profile(tiny, 
         ):
             assert float(log[-1][c]) >= 0.0, c
         assert float(log[-1]["env_ms"]) > 0 and float(log[-1]["learn_ms_per_update"]) > 0
+        if os.path.exists("/proc/stat"):
+            assert 0.0 < float(log[-1]["cpu_busy"]) <= 1.0, (
+                "the machine's CPU in use over the window"
+            )
         ck = load_checkpoint(tmp_path / name / "checkpoints" / "last.pt")
         assert ck["learner"]["updates"] >= int(log[-1]["updates"])  # drained before saving
         if name == "thread":  # the same replay ratio: every update due was run
@@ -374,3 +379,16 @@ def test_executor_settings_are_checked(tiny, tmp_path):
         Trainer(tiny_config(tiny, executor="spark"), tmp_path / "a")
     with pytest.raises(ConfigError, match="only with train.executor ray"):
         Trainer(tiny_config(tiny, actors=2), tmp_path / "b")
+
+
+def test_cpu_busy_is_the_share_of_busy_ticks_between_two_readings(tmp_path):
+    from fireugv.loop_clock import busy_fraction, cpu_times
+
+    stat = tmp_path / "stat"
+    stat.write_text("cpu  100 0 50 800 50 0 0 0 0 0\ncpu0 1 2 3 4 5\n")
+    start = cpu_times(str(stat))
+    assert start == (150.0, 1000.0), "busy: all but idle and iowait"
+    stat.write_text("cpu  160 0 70 900 70 0 0 0 0 0\n")
+    assert busy_fraction(start, cpu_times(str(stat))) == pytest.approx(80 / 200)
+    assert cpu_times(str(tmp_path / "missing")) is None
+    assert np.isnan(busy_fraction(None, start)) and np.isnan(busy_fraction(start, start))
