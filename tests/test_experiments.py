@@ -514,3 +514,17 @@ def test_loop_options_reads_overrides_and_the_switch_interval():
     assert parse("learner.threads=2,train.collectors=1") == ({"learner": {"threads": 2}, "train": {"collectors": 1}}, None)
     assert parse("switch_interval=0.0005") == ({}, 0.0005)
     assert parse("learner.bf16=false,switch_interval=0.001") == ({"learner": {"bf16": False}}, 0.001)
+
+
+def test_demo_cost_times_both_kinds_of_training_step(monkeypatch, capsys):
+    main = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "demo_cost.py"))["main"]
+    monkeypatch.chdir(ROOT)
+    monkeypatch.setattr(sys, "argv", ["demo_cost.py", "--steps", "40"])
+    main()
+    out = capsys.readouterr().out
+    import re
+
+    m = re.search(r"demonstration steps: (\d+), ([\d.]+) ms each; the agent's: (\d+), ([\d.]+) ms each; "
+                  r"demonstrations' share of the env time ([\d.]+)", out)  # fmt: skip
+    assert m, out
+    assert int(m[1]) + int(m[3]) == 40 and 0.0 <= float(m[5]) <= 1.0

@@ -115,6 +115,39 @@ env:
     l_free: -0.4
     l_min: -2.0
     l_max: 2.0
+    icp:
+      window: 40
+      add_dist: 0.1
+      add_yaw: 0.05
+      voxel: 0.05
+      iterations: 15
+      max_dist: 0.5
+      min_fitness: 0.3
+    graph:
+      front_end: kiss_icp
+      keyframe_dist: 0.5
+      keyframe_yaw: 0.35
+      cloud_voxel: 0.05
+      submap_keyframes: 2
+      min_travel: 8.0
+      search_radius: 2.0
+      search_per_m: 0.05
+      context_range: 8.0
+      context_candidates: 3
+      min_similarity: 0.6
+      min_fitness: 0.7
+      max_rmse: 0.05
+      inlier_m: 0.1
+      cooldown: 5
+      robust_kernel: 1.0
+      loop_min_std:
+      - 0.02
+      - 0.02
+      - 0.01
+      odom_trans_std: 0.02
+      odom_rot_std: 0.02
+      odom_rot_per_m: 0.005
+      odom_min_std: 0.005
   perception:
     mode: fused
     hot_c: 55.0
@@ -132,12 +165,31 @@ env:
     l_min: -2.0
     l_max: 4.0
     l_prior: -1.4
+    doors: true
+    door_hue:
+    - 10.0
+    - 40.0
+    door_sat_min: 0.45
+    door_val_max: 0.7
+    door_range: 6.0
+    door_z:
+    - 0.15
+    - 1.9
+    door_frames: 2
+    door_grow: 0.1
   observation:
     size: 64
     cell: 0.125
     border_heat: true
     heat_threshold: 0.5
     heat_crop: linear
+    channels:
+    - occupancy
+    - heat
+    vector:
+    - velocity
+    coarse_cell: 0.5
+    trail_steps: 200
     border_search: false
   reward:
     progress: 1.0
@@ -183,10 +235,11 @@ replay:
   eps: 1.0e-06
   beta_steps: 300000
 learner:
-  bf16: false
+  bf16: true
   channels_last: false
   compile: false
   threads: 1
+  device: cpu
 train:
   steps: 300000
   seed: 0
@@ -199,6 +252,9 @@ train:
   demo_until: 0
   n_envs: 2
   overlap: true
+  executor: local
+  actors: 0
+  ray_address: ''
   collectors: 0
   learning_starts: 5000
   train_freq: 4
@@ -211,12 +267,17 @@ heuristic:
   search: frontier
   plan_cell: 0.1
   inflate: 0.25
+  clearance: 0.0
+  clearance_cost: 2.0
   occupied_u8: 170
   free_u8: 90
   unknown_cost: 2.0
   heat_threshold: 150
   spray_reach: 0.75
-  spray_cone: 0.5235987755982988
+  fire_sight: true
+  fire_choice: nearest
+  spray_distance: surface
+  spray_cone: 0.2617993877991494
   spray_aim: 0.2617993877991494
   spray_patience: 24
   spray_forget: 0.6
@@ -248,3 +309,4 @@ heuristic:
   transient_cost: 6.0
   door_wait: 30
   door_retry: 100
+  doors: fallback
