@@ -353,10 +353,13 @@ end (lockstep) or in the learner thread (``train.overlap``); the envs in one col
 one process each (``train.collectors``)"""
 
 
-def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: Path) -> dict:
+def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: Path,
+                overrides: dict | None = None) -> dict:  # fmt: skip
     """A ``Trainer`` run of ``configs/main.yaml`` for ``steps`` with ``layout``'s train fields
-    (evaluation and replay checkpoints off); the per-step parts from its train.csv windows after
+    (evaluation and replay checkpoints off) and any other config ``overrides`` (nested, as
+    ``fireugv.config.override`` takes them); the per-step parts from its train.csv windows after
     the first learning one (the worlds of the maps are built in the first episodes)."""
+    from fireugv.config import override
     from fireugv.train import Trainer, load_run_config
 
     log_every = max(100, (steps - learning_starts) // 8)
@@ -364,6 +367,7 @@ def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: 
         "steps": steps, "learning_starts": learning_starts, "seed": seed, "maps": str(ROOT / "maps" / "train"),
         "eval_every": 0, "log_every": log_every, "checkpoint_every": 10 * steps, "save_replay": False,
         **layout}})  # fmt: skip
+    cfg = override(cfg, overrides or {}, "overrides")
     t0 = time.perf_counter()
     Trainer(cfg, out, progress=False, command="bench_agent profile").run()
     wall = time.perf_counter() - t0
@@ -386,7 +390,7 @@ def profile_run(steps: int, learning_starts: int, layout: dict, seed: int, out: 
             "collector_wait_ms": max(0.0, wall_ms - env_ms / collectors),
             "learner_wait_ms": max(0.0, wall_ms - learn_ms) if t.overlap else float("nan"),
             "bound_steps_per_s": 1e3 / bound_ms, "vs_bound": (1e3 / bound_ms) / sps,
-            "cpu_busy": mean("cpu_busy") if "cpu_busy" in rows[0] else float("nan"),
+            "cpu_busy": mean("cpu_busy"),
             "protocol_minutes": PROTOCOL_STEPS / sps / 60}  # fmt: skip
 
 
@@ -730,7 +734,7 @@ def _table_profile(res: dict) -> list[str]:
         lines.append(f"| {name} | {r['collectors']} | {r['steps_per_s']:.1f} | {r['env_ms']:.2f} | "
                      f"{r['learn_ms_per_update']:.1f} | {r['learn_ms']:.2f} | {r['act_add_ms']:.2f} | "
                      f"{r['loop_wait_ms']:.2f} | {r['collector_wait_ms']:.2f} | {r['learner_wait_ms']:.2f} | "
-                     f"{r['bound_steps_per_s']:.0f} | {r['vs_bound']:.2f}x | {100 * r.get('cpu_busy', float('nan')):.0f} % | "
+                     f"{r['bound_steps_per_s']:.0f} | {r['vs_bound']:.2f}x | {100 * r['cpu_busy']:.0f} % | "
                      f"{r['protocol_minutes']:.0f} | {runs} |")  # fmt: skip
     return lines
 

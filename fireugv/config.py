@@ -725,7 +725,7 @@ class LearnerConfig:
     """``torch.autocast(device, bfloat16)`` for the forward passes, the target network stored in
     bf16, where the device computes bf16 natively (``fireugv.agent.dqn.bf16_native``: oneDNN's
     bf16 on an AVX-512 / AMX CPU, a CUDA GPU with bf16); elsewhere the learner runs in fp32. Acting
-    stays fp32. On this project's AMX CPU a batch-32 update is 1.16x fp32's speed; the learning of
+    stays fp32. On this project's AMX CPU a batch-32 update is 1.10-1.16x fp32's speed; the learning of
     a 100k-step pair of runs is in ``results/bf16_pair``"""
     channels_last: bool = False
     """NHWC memory format for the convolutions"""

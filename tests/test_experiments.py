@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import runpy
 import sys
 
@@ -522,8 +523,6 @@ def test_demo_cost_times_both_kinds_of_training_step(monkeypatch, capsys):
     monkeypatch.setattr(sys, "argv", ["demo_cost.py", "--steps", "40"])
     main()
     out = capsys.readouterr().out
-    import re
-
     m = re.search(r"demonstration steps: (\d+), ([\d.]+) ms each; the agent's: (\d+), ([\d.]+) ms each; "
                   r"demonstrations' share of the env time ([\d.]+)", out)  # fmt: skip
     assert m, out

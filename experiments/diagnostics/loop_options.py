@@ -42,22 +42,12 @@ def parse(variant: str) -> tuple[dict, float | None]:
 def run_one(steps: int, overrides: dict, interval: float | None, out: Path) -> dict:
     import bench_agent
 
-    import fireugv.train as train
-
-    real, before = train.load_run_config, sys.getswitchinterval()
-
-    def with_overrides(path, more=None):
-        from fireugv.config import override
-
-        return override(real(path, more), overrides, "--variant")
-
-    train.load_run_config = with_overrides
+    before = sys.getswitchinterval()
     if interval is not None:
         sys.setswitchinterval(interval)
     try:
-        return bench_agent.profile_run(steps, min(1000, steps // 3), {}, 0, out)
+        return bench_agent.profile_run(steps, min(1000, steps // 3), {}, 0, out, overrides)
     finally:
-        train.load_run_config = real
         sys.setswitchinterval(before)
 
 
