@@ -3,7 +3,10 @@
     python experiments/searcher.py [--val-episodes 30] [--test-episodes 50] [--out results/searcher]
 
 1. ``val``: ``astar`` (frontier search, through the door leaves the camera saw where the LiDAR map
-   has no way: the default), ``astar_paper`` (the paper's frontier baseline, LiDAR map only) and
+   has no way and to a known fire every time, steering by the clear headings: the default),
+   ``astar_fallback`` (the same with doors only where the LiDAR map has no way, the fire's plan
+   too, and turns toward the target's side), ``astar_paper`` (the paper's frontier baseline, LiDAR
+   map only) and
    ``astar_viewpoint`` (the camera-viewpoint searcher) on maps/val, with the failure stages of
    their misses side by side: what to build next is chosen here, never on maps/test.
 2. ``fires_val``: ``astar`` with the true fires painted into its heat belief (``astar_fires``)
@@ -36,7 +39,7 @@ def run(val_episodes: int = 30, test_episodes: int = 50, out: str = "results/sea
     cfg = EnvConfig(max_steps=max_steps)
     out = Path(out)
     plan = {
-        "val": (["astar", "astar_paper", "astar_viewpoint"], "maps/val", val_episodes),
+        "val": (["astar", "astar_fallback", "astar_paper", "astar_viewpoint"], "maps/val", val_episodes),
         "fires_val": (["astar_fires", "oracle"], "maps/val", val_episodes),
         "test": (["astar", "astar_paper", "astar_viewpoint", "oracle"], "maps/test", test_episodes),
         "fires_test": (["astar_fires"], "maps/test", test_episodes),

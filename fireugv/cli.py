@@ -465,7 +465,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--policy", required=True,
         help="astar (frontier search; through the door leaves the camera saw where the LiDAR "
-             "map has no way), astar_paper (the paper's frontier baseline: LiDAR map only), "
+             "map has no way, and to a known fire every time), astar_fallback (astar with doors only "
+             "where the LiDAR map has no way, the fire's plan too), astar_paper (the paper's "
+             "frontier baseline: LiDAR map only), "
              "astar_viewpoint (the camera-viewpoint searcher), random, a DQN checkpoint (runs/X/best.pt), a HeuristicConfig YAML, or a "
              "labelled ground-truth variant: astar_fires (astar with the true fires in its heat "
              "belief) or oracle (true building, fires and pose: the task's ceiling)",

@@ -818,6 +818,11 @@ class HeuristicConfig:
     """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
     inflate: float = 0.25
     """[m] occupied cells grow by this (the robot radius)"""
+    exit_ring: bool = True
+    """frontier A*: standing inside the inflation, the raw-free cells within ``inflate`` of the robot
+    are free for its plan (a path out of it; the swept-path check still keeps it off the
+    obstacle), not only those within one planning cell, which left a robot beside a door jamb
+    with no path and turning in place"""
     clearance: float = 0.0
     """[m] frontier A*: planning cells closer than this to an obstacle cost more, rising from
     nothing at ``clearance`` to ``clearance_cost`` at ``inflate`` (a costmap's inflation decay), so
@@ -869,6 +874,12 @@ class HeuristicConfig:
     """[m] heat within this of a fire taken for out is no goal for the rest of the episode"""
     aim_tol: float = math.radians(25)
     """[rad] drive forward when the look-ahead point is within this bearing, else turn"""
+    clear_heading: bool = True
+    """frontier A*: steer by the headings whose swept path is clear. With the front blocked, turn
+    the way that reaches the clear heading nearest the target's bearing in the fewest turns (not
+    toward the target's side, which in a doorway can spin the robot round to the way it came); and
+    while turning toward a target within ``CLEAR_AHEAD_BEARING`` of the heading, drive on where the
+    next heading's swept path is blocked (the robot clears a door jamb before it turns)"""
     lookahead: float = 0.6
     """[m] look-ahead distance along the path (without ``sight``, or when no point is in sight)"""
     sight: float = 2.5
@@ -939,17 +950,27 @@ class HeuristicConfig:
     ``door_wait`` steps in front of a shut one) only where the LiDAR map alone has no way to the
     fire or to any frontier; ``always`` plans through them every time, at ``transient_cost``;
     ``off`` is the paper's baseline (``heuristic_preset("paper")``)"""
+    fire_doors: bool = True
+    """frontier A* with ``doors`` on: the plan to a fire in the heat belief goes through the door
+    leaves every time, at ``transient_cost`` (``always`` for the fire, ``doors`` for the search):
+    a fire's room whose door was shut when the LiDAR looked has a way in through it, where the
+    LiDAR map alone leads round through unknown space that a wall closes"""
 
 
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     "paper": {"doors": "off", "fire_choice": "hottest", "spray_distance": "hottest",
-              "spray_cone": math.radians(30), "fire_sight": False},
+              "spray_cone": math.radians(30), "fire_sight": False, "clear_heading": False, "exit_ring": False},
+    "fallback": {"clear_heading": False, "fire_doors": False, "exit_ring": False},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }
 """named ``HeuristicConfig`` overrides. ``default`` is the paper's baseline (A* toward the hottest
-detection, frontier exploration, threshold detection and spray); ``viewpoint`` the camera-viewpoint
+detection, frontier exploration, threshold detection and spray, steering by the clear headings,
+the plan to a known fire through the door leaves, a path out of the inflation round the robot);
+``fallback`` the same without those three (doors only where the LiDAR map has no way, the fire's
+plan too; a blocked front turns toward the target's side; one planning cell round the robot
+freed), kept for comparison; ``viewpoint`` the camera-viewpoint
 searcher; ``oracle`` the viewpoint searcher's settings on the ground-truth belief
 (``fireugv.oracle``), whose planner goes through door leaves and carts it knows will clear
 (``Belief.passable``): its approach, doors and spraying are the stronger"""

@@ -13,7 +13,9 @@ With two policies: a two-sample t-test on TTE (failures at the limit) and chi-sq
 success rates (scipy).
 
 Policies: a DQN checkpoint (``.pt``), ``random``, a ``HeuristicConfig`` YAML, and the heuristic
-presets (``HEURISTICS``): ``astar`` (the paper's baseline: frontier exploration), ``astar_viewpoint``
+presets (``HEURISTICS``): ``astar`` (the paper's baseline: frontier exploration), ``astar_fallback``
+(``astar`` with doors planned through only where the LiDAR map has no way, the fire's plan too, and
+without the clear-heading steering), ``astar_viewpoint``
 (the camera-viewpoint searcher), and labelled ground-truth variants for measuring the task's
 parts: ``astar_fires`` (``astar`` with the true fires painted into its heat belief) and ``oracle``
 (the true building, fires and pose: the task's ceiling; ``fireugv.oracle``).
@@ -43,6 +45,7 @@ log = logging.getLogger(__name__)
 HEURISTICS = {  # name -> (HeuristicConfig preset, belief source: fireugv.oracle.SOURCES)
     "astar": ("default", "sensors"),
     "astar_paper": ("paper", "sensors"),
+    "astar_fallback": ("fallback", "sensors"),
     "astar_viewpoint": ("viewpoint", "sensors"),
     "astar_fires": ("default", "fires"),
     "oracle": ("oracle", "oracle"),

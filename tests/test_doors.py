@@ -3,6 +3,7 @@ them: a room whose door was shut whenever the LiDAR looked is searched through t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -207,3 +208,24 @@ def test_a_door_leaf_it_spins_in_front_of_is_held_as_wall_a_wall_is_not():
     paper.act(None, at)
     assert not paper._hold_leaf_ahead(at)
     assert SWING_SPINS > 12, "more than the escape's half turn each way"
+
+
+def test_a_fire_behind_a_shut_door_is_planned_through_it_not_round_through_unknown_space():
+    """The room's west wall has a gap onto unknown space: the LiDAR map alone has a way round
+    (unknown cells at a cost) to a fire behind the shut east door. ``fire_doors`` plans through the
+    door, 1.5 m off; without it (``doors: fallback`` for the fire too) the plan leads out west."""
+    b = closed_room()
+    xs, ys = SPEC.cell_centers()
+    X, Y = np.meshgrid(xs, ys)
+    occ = b.occupancy.copy()
+    occ[(X < -1.9) & (X > -2.2) & (np.abs(Y) < 0.6)] = 128  # the gap in the west wall
+    heat = np.zeros(SPEC.shape, np.uint8)
+    (r, c), _ = SPEC.world_to_cell(np.array([3.0, 0.0]))
+    heat[r - 1 : r + 2, c - 1 : c + 2] = 255
+    at = Belief(occ, heat, SPEC, Pose2(0.5, 0.0, 0.0), b.searched, b.passable)
+    pol = FrontierBaseline(heuristic_preset("default"))
+    pol.act(None, at)
+    assert pol.goal_is_fire and pol.path and min(x for x, _ in pol.path) > 0.0, "east, through the door"
+    old = FrontierBaseline(dataclasses.replace(heuristic_preset("default"), fire_doors=False))
+    old.act(None, at)
+    assert old.path and min(x for x, _ in old.path) < -1.9, "west, out through the gap"

@@ -42,7 +42,7 @@ def test_record_k_keeps_each_policys_first_k_episodes(tmp_path):
 
 
 def test_bad_policy_name_is_a_clear_error():
-    with pytest.raises(FireUGVError, match="expected one of astar, astar_paper, astar_viewpoint, .*random"):
+    with pytest.raises(FireUGVError, match="expected one of astar, astar_paper, astar_fallback, astar_viewpoint, .*random"):
         make_policy("greedy", 0)
     with pytest.raises(FireUGVError, match="nope.yaml: file not found"):
         make_policy("nope.yaml", 0)

@@ -340,3 +340,69 @@ def test_a_fire_across_a_wall_is_neither_sprayed_nor_driven_at_the_plan_goes_rou
     b3 = belief(Pose2(0, 0, 0), fire=(0.6, 0.0))
     b3.occupancy[np.ix_(rows2, cols2)] = 255
     assert FrontierBaseline(heuristic_preset("paper")).act(None, b3) == Action.SPRAY, "the paper preset sprays the wall"
+
+
+def jamb(pose):
+    """Known-free floor with a wall block ahead and to the right of the robot's start (x 0.2-1.2 m,
+    y -1.2-0.05 m: a door jamb) and a wall along its right (y below -0.35 m from x = -1.5 m)."""
+    b = belief(pose)
+    xs, ys = SPEC.cell_centers()
+    X, Y = np.meshgrid(xs, ys)
+    occ = b.occupancy.copy()
+    occ[(X > 0.2) & (X < 1.2) & (Y > -1.2) & (Y < 0.05)] = 255
+    occ[(X > -1.5) & (X < 1.2) & (Y > -1.2) & (Y < -0.35)] = 255
+    return Belief(occ, b.heat, SPEC, pose)
+
+
+def test_a_blocked_front_turns_to_the_clear_heading_nearest_the_target_not_to_its_side():
+    """Facing the jamb with the target to the right, the headings to the right stay blocked for
+    several turns while one to the left is clear: ``clear_heading`` turns left, toward the way out
+    nearest the target; without it the robot turns right, round to the way it came."""
+    from fireugv.agent.frontier_baseline import TURN_STEP
+
+    b = jamb(Pose2(0.0, 0.05, 0.0))
+    pol = FrontierBaseline()
+    assert pol._front_blocked(b) and not pol._front_blocked(b, 3 * TURN_STEP)
+    assert all(pol._front_blocked(b, -k * TURN_STEP) for k in range(1, 10))
+    assert pol._escape_side(b, -0.3) == 1
+    target = [(2.0, 0.05 - 2.0 * math.tan(0.3))] * 3  # 0.3 rad right (within aim_tol)
+    pol.path, pol._sight_grid, pol._doors = list(target), None, None
+    assert pol._follow(b.pose, b) == Action.TURN_LEFT and pol.escape == 1
+    off = FrontierBaseline(HeuristicConfig(clear_heading=False))
+    off.path, off._sight_grid, off._doors = list(target), None, None
+    assert off._follow(b.pose, b) == Action.TURN_RIGHT and off.escape == -1
+
+
+def test_it_drives_on_past_a_jamb_before_turning_toward_the_target():
+    """Beside the jamb (on its right, 0.35 m off), the front clear and one turn right not: with the
+    target 40 deg right it drives on; 40 deg left, or past ``CLEAR_AHEAD_BEARING``, it turns."""
+    from fireugv.agent.frontier_baseline import CLEAR_AHEAD_BEARING
+
+    b = jamb(Pose2(0.0, 0.35, 0.0))
+    pol = FrontierBaseline()
+    assert not pol._front_blocked(b) and pol._front_blocked(b, -0.3)
+    assert pol._drive_on(b, math.radians(-40))
+    assert not pol._drive_on(b, math.radians(40)), "turning left is clear: it turns"
+    assert not pol._drive_on(b, -CLEAR_AHEAD_BEARING - 0.1), "too far round: it turns"
+    pol.path, pol._sight_grid, pol._doors = [(1.5, 0.35 - 1.5 * math.tan(math.radians(40)))] * 3, None, None
+    assert pol._follow(b.pose, b) == Action.FORWARD
+    off = FrontierBaseline(HeuristicConfig(clear_heading=False))
+    off.path, off._sight_grid, off._doors = list(pol.path), None, None
+    assert off._follow(b.pose, b) == Action.TURN_RIGHT
+
+
+def test_standing_inside_the_inflation_beside_a_jamb_it_still_has_a_path_out():
+    """0.1 m from a wall (inside its 0.25 m inflation): ``exit_ring`` frees the raw-free cells
+    within the inflation round the robot, so the plan leads away to the fire; with one ring of
+    planning cells freed only, every way out crosses inflated cells and there is no plan."""
+    b = belief(Pose2(0.0, 0.0, math.pi), fire=(-3.0, 0.0))
+    xs, _ = SPEC.cell_centers()
+    occ = b.occupancy.copy()
+    occ[:, (xs > 0.1) & (xs < 0.2)] = 255
+    at = Belief(occ, b.heat, SPEC, b.pose)
+    pol = FrontierBaseline()
+    pol.act(None, at)
+    assert pol.goal_is_fire and pol.path and pol.path[-1][0] < -1.5
+    old = FrontierBaseline(HeuristicConfig(exit_ring=False))
+    old.act(None, at)
+    assert not old.path

@@ -58,6 +58,14 @@ FIRE_BASE = 0.45
 0.2-0.4 m), not a wall between it and the robot (``fire_sight``)"""
 NEAR_SURFACE_RADIUS = 0.5
 """[m] hot cells this close to the hottest one are the same fire (``spray_distance: surface``)"""
+TURN_STEP = 0.3
+"""[rad] one TURN action: the robot's 1.2 rad/s over a 0.25 s control step"""
+CLEAR_AHEAD_BEARING = math.radians(60)
+"""[rad] ``clear_heading``: with the target within this bearing, the robot drives on where turning
+toward it would put a wall in its swept path (forward still gains on it)"""
+ESCAPE_SCAN = 11
+"""[turns] ``clear_heading``: the headings scanned each side for a clear swept path (11 x 0.3 rad:
+each side's half turn)"""
 DOOR_MODES = ("off", "fallback", "always")
 """``HeuristicConfig.doors``: how the frontier search uses the door leaves the camera saw"""
 CHOICES = {"doors": DOOR_MODES, "fire_choice": ("nearest", "hottest"), "spray_distance": ("surface", "hottest")}
@@ -288,9 +296,11 @@ class FrontierBaseline:
         if door.any():
             soft = cv2.dilate(door.astype(np.uint8), disk).astype(bool) & ~inflated
         # the robot may stand inside the inflation (closer to a wall than its radius says, from map
-        # noise): free its own cell and the raw-free ring around it so a path out exists
+        # noise, or in a doorway beside its jamb): free its own cell and the raw-free ring around
+        # it, ``exit_ring`` cells wide, so a path out exists
         (sr, sc), _ = spec.world_to_cell(np.array([b.pose.x, b.pose.y]))
-        r0, r1, c0, c1 = max(sr - 1, 0), sr + 2, max(sc - 1, 0), sc + 2
+        n = r if c.exit_ring else 1
+        r0, r1, c0, c1 = max(sr - n, 0), sr + n + 1, max(sc - n, 0), sc + n + 1
         inflated[r0:r1, c0:c1] = blocked[r0:r1, c0:c1]
         return _Grids(inflated, unknown, spec, door, soft, blocked)
 
@@ -313,7 +323,7 @@ class FrontierBaseline:
         leaves the camera saw, and with a fire out of reach even so, search on through them."""
         self.age = 0
         doors = self.cfg.doors != "off" and b.passable is not None and bool(b.passable.any())
-        if self.cfg.doors == "always" and doors:
+        if doors and (self.cfg.doors == "always" or (fire is not None and self.cfg.fire_doors)):
             self._plan_on(b, fire, doors=True)
         else:
             self._plan_on(b, fire, doors=False)
@@ -474,9 +484,10 @@ class FrontierBaseline:
             self._moving = True
             return int(Action.FORWARD)
         if abs(bearing) > c.aim_tol and not self.escape:
-            self._moving = False
-            return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
-        if self._front_blocked(belief):  # safety: never drive into what the LiDAR shows ahead
+            if not (c.clear_heading and self._drive_on(belief, bearing)):
+                self._moving = False
+                return int(Action.TURN_LEFT if bearing > 0 else Action.TURN_RIGHT)
+        elif self._front_blocked(belief):  # safety: never drive into what the LiDAR shows ahead
             if self._door_ahead(belief):
                 return self._wait_at_door(belief)
             # turn one way until the front is clear (alternating sides livelocks at a wall's end)
@@ -486,7 +497,7 @@ class FrontierBaseline:
             if self.spins > SWING_SPINS and self._hold_leaf_ahead(belief):
                 self.spins = 0  # in a door's swing: that leaf is wall a while, the plan leads out
             if not self.escape:
-                self.escape = 1 if bearing >= 0 else -1
+                self.escape = self._escape_side(belief, bearing) if c.clear_heading else (1 if bearing >= 0 else -1)
             self.escape_steps += 1
             if self.escape_steps > 12:  # half a turn without a way out: try the other side
                 self.escape, self.escape_steps = -self.escape, 0
@@ -498,6 +509,29 @@ class FrontierBaseline:
         if self.forward_run >= 3:
             self.spins = 0
         return int(Action.FORWARD)
+
+    def _drive_on(self, b: Belief, bearing: float) -> bool:
+        """Forward rather than turn toward ``bearing`` (the target's, beyond ``aim_tol``): it is
+        within ``CLEAR_AHEAD_BEARING``, the front is clear and one turn toward it is not."""
+        if abs(bearing) > CLEAR_AHEAD_BEARING or self._front_blocked(b):
+            return False
+        return self._front_blocked(b, b.pose.yaw + math.copysign(TURN_STEP, bearing))
+
+    def _escape_side(self, b: Belief, bearing: float) -> int:
+        """+1 (left) or -1 (right): the side of the clear heading nearest the target's bearing
+        among ``ESCAPE_SCAN`` turns each way, the fewer turns on a tie; toward the target's side
+        when no heading is clear."""
+        best = None
+        for k in range(1, ESCAPE_SCAN + 1):
+            for side in (1, -1):
+                turn = side * k * TURN_STEP
+                if not self._front_blocked(b, b.pose.yaw + turn):
+                    key = (abs(wrap_angle(bearing - turn)), k)
+                    if best is None or key < best[0]:
+                        best = (key, side)
+        if best is None:
+            return 1 if bearing >= 0 else -1
+        return best[1]
 
     def _door_ahead(self, b: Belief) -> bool:
         """The front is blocked by door leaf cells the path goes through, and by nothing else."""
@@ -571,9 +605,9 @@ class FrontierBaseline:
         self._hold(b, leaf)
         return True
 
-    def _occupied_ahead(self, b: Belief) -> np.ndarray:
+    def _occupied_ahead(self, b: Belief, yaw: float | None = None) -> np.ndarray:
         """(k, 2) the occupied cells among ``_front_cells``."""
-        cells = self._front_cells(b)
+        cells = self._front_cells(b, yaw)
         return cells[b.occupancy[cells[:, 0], cells[:, 1]] >= self.cfg.occupied_u8]
 
     def _hold(self, b: Belief, leaf: np.ndarray) -> None:
@@ -624,21 +658,24 @@ class FrontierBaseline:
     FRONT_AHEAD, FRONT_HALF_WIDTH = 0.45, 0.27  # [m] the swept path ``_front_blocked`` checks
     _front_ahead = FRONT_AHEAD  # this step's length of it
 
-    def _front_cells(self, b: Belief) -> np.ndarray:
+    def _front_cells(self, b: Belief, yaw: float | None = None) -> np.ndarray:
         """(k, 2) rows and columns of ``b.spec`` cells in the robot's swept path over the next
-        ``FRONT_AHEAD`` metres (from its front edge; ``FIRE_AHEAD`` on the last stretch to a fire)."""
+        ``FRONT_AHEAD`` metres (from its front edge; ``FIRE_AHEAD`` on the last stretch to a fire),
+        facing ``yaw`` (the robot's heading when None)."""
         p, res = b.pose, b.spec.resolution
+        yaw = p.yaw if yaw is None else yaw
         xs, ys = np.meshgrid(np.arange(0.26, 0.26 + self._front_ahead, res / 2),
                              np.arange(-self.FRONT_HALF_WIDTH, self.FRONT_HALF_WIDTH + 1e-9, res / 2))  # fmt: skip
-        c, s = math.cos(p.yaw), math.sin(p.yaw)
+        c, s = math.cos(yaw), math.sin(yaw)
         pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
         rc, inside = b.spec.world_to_cell(pts)
         return rc[inside]
 
-    def bumps_ahead(self, b: Belief) -> bool:
-        """A felt obstacle (``bumps``) lies in the robot's swept path ahead."""
+    def bumps_ahead(self, b: Belief, yaw: float | None = None) -> bool:
+        """A felt obstacle (``bumps``) lies in the robot's swept path ahead (facing ``yaw``)."""
         p = b.pose
-        c, s = math.cos(p.yaw), math.sin(p.yaw)
+        yaw = p.yaw if yaw is None else yaw
+        c, s = math.cos(yaw), math.sin(yaw)
         for bx, by, _ in self.bumps:
             dx, dy = bx - p.x, by - p.y
             fwd, lat = c * dx + s * dy, -s * dx + c * dy
@@ -646,6 +683,7 @@ class FrontierBaseline:
                 return True
         return False
 
-    def _front_blocked(self, b: Belief) -> bool:
-        """True if an occupied cell (or a felt obstacle) lies in the robot's swept path ahead."""
-        return bool(len(self._occupied_ahead(b))) or self.bumps_ahead(b)
+    def _front_blocked(self, b: Belief, yaw: float | None = None) -> bool:
+        """True if an occupied cell (or a felt obstacle) lies in the robot's swept path ahead
+        (facing ``yaw``: the robot's heading when None)."""
+        return bool(len(self._occupied_ahead(b, yaw))) or self.bumps_ahead(b, yaw)
