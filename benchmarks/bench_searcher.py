@@ -3,8 +3,9 @@
     python benchmarks/bench_searcher.py [--maps maps/val] [--episodes 3] [--steps 250]
                                         [--json results/bench_searcher.json] [--out results/bench_searcher.md]
 
-Each policy (``astar_paper``: the paper's frontier baseline; ``astar``: the frontier searcher with
-doors and its spraying; ``astar_viewpoint``: the viewpoint searcher; ``oracle``: the searcher on the
+Each policy (``astar_paper``: the paper's frontier baseline; ``astar_fallback``: the frontier
+searcher with doors only where the LiDAR map has no way; ``astar``: the frontier searcher with
+doors, its spraying and its steering; ``astar_viewpoint``: the viewpoint searcher; ``oracle``: the searcher on the
 ground-truth belief) drives the same episodes (balanced protocol, seeds 0..N-1, ``--steps`` steps
 each). Per policy: ``act`` [ms] median and 99th percentile, the env step [ms] median, and
 evaluation steps/s (env step, belief and ``act`` together). The ratio of each policy's evaluation
@@ -32,7 +33,7 @@ import fireugv  # noqa: E402, F401
 from fireugv.evaluate import belief_source, make_policy  # noqa: E402
 from fireugv.oracle import belief_of  # noqa: E402
 
-POLICIES = ("astar_paper", "astar", "astar_viewpoint", "oracle")
+POLICIES = ("astar_paper", "astar_fallback", "astar", "astar_viewpoint", "oracle")
 
 
 def episode(env, name: str, seed: int, index: int, steps: int) -> dict:

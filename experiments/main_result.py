@@ -24,7 +24,7 @@ by ``keep_runs.py`` (see ``experiments/README.md`` for the commands):
 
 Every evaluation is kept under ``--out/main/<name>/`` (``fireugv evaluate``'s results.json, md and
 PNGs) with ``inputs.json`` (the policies' SHA-256, maps, episodes, seed, env config); a rerun reuses
-one whose inputs are unchanged. Writes ``--out/main.json`` (keys ``dqn``, ``astar``, ``astar_paper``, one per ablation,
+one whose inputs are unchanged. Writes ``--out/main.json`` (keys ``dqn``, ``astar``, ``astar_paper``, ``astar_fallback``, one per ablation,
 ``robustness``, ``tests``, ``meta``; each policy entry in ``results.json``'s form),
 ``--out/main/tables.md`` and ``--out/main/learning_curves.png``, and splices the tables into
 ``--out/README.md`` (the report) between its ``main_result.py: tables`` markers. Only runs that reached their budget
@@ -293,6 +293,7 @@ def main() -> int:
                              "paper": PAPER, "targets": TARGETS}}  # fmt: skip
     astar_eps = astar("map_default", env)
     paper_eps = astar_in("astar_paper_map_default", env, "astar_paper")
+    fallback_eps = astar_in("astar_fallback_map_default", env, "astar_fallback")
     viewpoint_eps = astar_in("astar_viewpoint_map_default", env, "astar_viewpoint")
     oracle_eps = astar_in("oracle_map_default", env, "oracle")
     per_seed, dqn_eps = {}, []
@@ -306,6 +307,7 @@ def main() -> int:
     report["dqn"] = summarize_per_map(dqn_eps) | {"seeds": sorted(seeds), "per_seed": per_seed}
     report["astar"] = summarize_per_map(astar_eps)
     report["astar_paper"] = summarize_per_map(paper_eps)
+    report["astar_fallback"] = summarize_per_map(fallback_eps)
     report["astar_viewpoint"] = summarize_per_map(viewpoint_eps)
     report["oracle"] = summarize_per_map(oracle_eps)
     report["tests"] = {"dqn_vs_astar": compare(dqn_eps, astar_eps)}
@@ -314,6 +316,8 @@ def main() -> int:
     for seed, r in per_seed.items():
         lines.append(row(f"DQN+PER seed {seed} ({r['steps']:,} steps)", r))
     lines += [row("A* searcher: frontier search, doors, spraying (`astar`)", report["astar"]),
+              row("A* searcher with doors only where the LiDAR map has no way (`astar_fallback`)",
+                  report["astar_fallback"]),
               row("A* baseline as the paper describes it (`astar_paper`)", report["astar_paper"]),
               row("viewpoint searcher (`astar_viewpoint`)", report["astar_viewpoint"]),
               row("oracle: true map, fires and pose (the ceiling)", report["oracle"]),

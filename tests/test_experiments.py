@@ -119,7 +119,7 @@ def test_ship_then_main_result_with_an_ablation_and_robustness(tmp_path, monkeyp
     assert script("main_result.py", *args, monkeypatch=monkeypatch) == 0
     assert {d: (out / "main" / d / "results.json").stat().st_mtime_ns for d in early} == early
     res = json.loads((out / "main.json").read_text())
-    assert {"dqn", "astar", "astar_paper", "no_per", "tests", "robustness", "meta"} <= set(res)
+    assert {"dqn", "astar", "astar_paper", "astar_fallback", "no_per", "tests", "robustness", "meta"} <= set(res)
     assert res["dqn"]["episodes"] == 4 and res["dqn"]["seeds"] == [0, 1]  # both seeds pooled
     assert res["astar"]["episodes"] == 2 and res["no_per"]["episodes"] == 2
     for key in (

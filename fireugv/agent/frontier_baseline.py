@@ -24,7 +24,15 @@ cells are passable at ``transient_cost`` and a door with unknown space behind it
 too. In front of a shut one on its path the robot waits (IDLE) for ``door_wait`` steps, backing
 off first to ``RETREAT_TO`` from its leaf (a hinge leaf does not swing onto it); then that door
 counts as wall for ``door_retry`` steps and the plan goes elsewhere, or, with nowhere else to go,
-every hold is dropped and it waits there again.
+every hold is dropped and it waits there again. Toward a fire in the heat belief it plans through
+the door leaves every time (``fire_doors``): the LiDAR map's way round through unknown cells meets
+walls the fire's room was closed by.
+
+Steering (``clear_heading``): with the front blocked it turns toward the clear heading nearest
+the target's bearing (a robot in a doorway does not spin round to the way it came), and it drives
+on past a jamb before it turns toward a target that one turn would put the jamb in front of.
+Standing inside the inflation, the raw-free cells within it round the robot are free for the plan
+(``exit_ring``), so there is a path out.
 """
 
 from __future__ import annotations
