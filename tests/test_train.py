@@ -209,13 +209,15 @@ def _d(cfg):
 
 
 def test_dqn_learns_the_tiny_task_better_than_random(tiny, tmp_path):
-    """Facing a fire 3 m down a corridor: 1,500 steps teach it to drive there (random does not);
-    spraying long enough to put the fire out takes longer than a test's budget."""
+    """Facing a fire 3 m down a corridor: 3,000 steps teach it to drive there (random does not)
+    with a return well over random's (16.8 against 7.7; 1,500 steps reach the fire with less
+    return than random, so the return bar needs this budget); spraying long enough to put the fire
+    out takes longer than a test's budget."""
     from fireugv.evaluate import evaluate
 
     # lockstep (``train.overlap: false``): the same run every time, so the bar below is no coin toss;
     # the learner thread runs the same updates (tests/test_learner_thread.py)
-    cfg = override(tiny_config(tiny, steps=1500, learning_starts=200, train_freq=2, checkpoint_every=1500,
+    cfg = override(tiny_config(tiny, steps=3000, learning_starts=200, train_freq=2, checkpoint_every=3000,
                                overlap=False),
                    {"dqn": {"eps_steps": 1000, "lr": 5e-4, "target_update": 200, "batch_size": 32}})  # fmt: skip
     out = tmp_path / "run"
