@@ -37,6 +37,7 @@ Standing inside the inflation, the raw-free cells within it round the robot are 
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -71,9 +72,9 @@ TURN_STEP = 0.3
 CLEAR_AHEAD_BEARING = math.radians(60)
 """[rad] ``clear_heading``: with the target within this bearing, the robot drives on where turning
 toward it would put a wall in its swept path (forward still gains on it)"""
-ESCAPE_SCAN = 11
-"""[turns] ``clear_heading``: the headings scanned each side for a clear swept path (11 x 0.3 rad:
-each side's half turn)"""
+ESCAPE_SCAN = math.ceil(math.pi / TURN_STEP)
+"""[turns] ``clear_heading``: the headings scanned each side for a clear swept path (each side's
+half turn)"""
 DOOR_MODES = ("off", "fallback", "always")
 """``HeuristicConfig.doors``: how the frontier search uses the door leaves the camera saw"""
 CHOICES = {"doors": DOOR_MODES, "fire_choice": ("nearest", "hottest"), "spray_distance": ("surface", "hottest")}
@@ -670,10 +671,9 @@ class FrontierBaseline:
         """(k, 2) rows and columns of ``b.spec`` cells in the robot's swept path over the next
         ``FRONT_AHEAD`` metres (from its front edge; ``FIRE_AHEAD`` on the last stretch to a fire),
         facing ``yaw`` (the robot's heading when None)."""
-        p, res = b.pose, b.spec.resolution
+        p = b.pose
         yaw = p.yaw if yaw is None else yaw
-        xs, ys = np.meshgrid(np.arange(0.26, 0.26 + self._front_ahead, res / 2),
-                             np.arange(-self.FRONT_HALF_WIDTH, self.FRONT_HALF_WIDTH + 1e-9, res / 2))  # fmt: skip
+        xs, ys = _swept_path(self._front_ahead, self.FRONT_HALF_WIDTH, b.spec.resolution / 2)
         c, s = math.cos(yaw), math.sin(yaw)
         pts = np.stack([p.x + c * xs - s * ys, p.y + s * xs + c * ys], axis=-1).reshape(-1, 2)
         rc, inside = b.spec.world_to_cell(pts)
@@ -695,3 +695,14 @@ class FrontierBaseline:
         """True if an occupied cell (or a felt obstacle) lies in the robot's swept path ahead
         (facing ``yaw``: the robot's heading when None)."""
         return bool(len(self._occupied_ahead(b, yaw))) or self.bumps_ahead(b, yaw)
+
+
+@functools.lru_cache(maxsize=8)
+def _swept_path(ahead: float, half_width: float, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """(xs, ys) [m] sample points of the swept path in the robot's frame: from its front edge
+    (0.26 m) ``ahead`` metres on, ``half_width`` each side, ``step`` apart (read-only: shared by
+    every heading ``_front_cells`` checks)."""
+    xs, ys = np.meshgrid(np.arange(0.26, 0.26 + ahead, step),
+                         np.arange(-half_width, half_width + 1e-9, step))  # fmt: skip
+    xs.flags.writeable = ys.flags.writeable = False
+    return xs, ys
