@@ -818,6 +818,16 @@ class HeuristicConfig:
     """[m] cell of the planning grid (0.2 m closed 0.9 m doorways after inflation: measured)"""
     inflate: float = 0.25
     """[m] occupied cells grow by this (the robot radius)"""
+    leaf_extent: float = 1.0
+    """[m] frontier A* with ``doors`` on, where even the plan through the door leaves finds no way
+    (the robot's part of the map is closed: a shut leaf seen only in part, its unseen rest and
+    inflation closing the doorway): for ``SEALED_STEPS`` the door cells grow this far along the
+    LiDAR's occupied cells they touch (``door_leaves``), so a leaf counts as a door along its
+    whole width (1.0 m: the widest generated door is 1.05 m). 0: turn in place instead"""
+    scan_front: bool = True
+    """frontier A*: the front check also stops at the latest LiDAR scan's returns in the swept
+    path (``Belief.scan``), not only at the map's occupied cells: a cart moving off ahead leaves its
+    rear face on cells the log-odds still hold free, and the robot drove into it step after step"""
     exit_ring: bool = True
     """frontier A*: standing inside the inflation, the raw-free cells within ``inflate`` of the robot
     are free for its plan (a path out of it; the swept-path check still keeps it off the
@@ -960,17 +970,21 @@ class HeuristicConfig:
 HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     "paper": {"doors": "off", "fire_choice": "hottest", "spray_distance": "hottest",
-              "spray_cone": math.radians(30), "fire_sight": False, "clear_heading": False, "exit_ring": False},
-    "fallback": {"clear_heading": False, "fire_doors": False, "exit_ring": False},
+              "spray_cone": math.radians(30), "fire_sight": False, "clear_heading": False, "exit_ring": False,
+              "scan_front": False},
+    "fallback": {"clear_heading": False, "fire_doors": False, "exit_ring": False, "leaf_extent": 0.0,
+                 "scan_front": False},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }
 """named ``HeuristicConfig`` overrides. ``default`` is the paper's baseline (A* toward the hottest
 detection, frontier exploration, threshold detection and spray, steering by the clear headings,
-the plan to a known fire through the door leaves, a path out of the inflation round the robot);
-``fallback`` the same without those three (doors only where the LiDAR map has no way, the fire's
-plan too; a blocked front turns toward the target's side; one planning cell round the robot
-freed), kept for comparison; ``viewpoint`` the camera-viewpoint
+the plan to a known fire through the door leaves, a path out of the inflation round the robot, a
+leaf seen in part grown to the doorway when no plan finds a way, the front check on the latest
+scan); ``fallback`` the same without those five (doors only where the LiDAR map has no way, the
+fire's plan too; a blocked front turns toward the target's side; one planning cell round the robot
+freed; the leaves as seen; the front check on the map only), kept for comparison; ``viewpoint``
+the camera-viewpoint
 searcher; ``oracle`` the viewpoint searcher's settings on the ground-truth belief
 (``fireugv.oracle``), whose planner goes through door leaves and carts it knows will clear
 (``Belief.passable``): its approach, doors and spraying are the stronger"""

@@ -64,7 +64,7 @@ def fires_belief(env) -> Belief:
     paint_fires(
         heat, b.spec, world_to_map(env).transform(f.position[f.burning]), f.radius[f.burning]
     )
-    return Belief(b.occupancy, heat, b.spec, b.pose, b.searched, b.passable)
+    return Belief(b.occupancy, heat, b.spec, b.pose, b.searched, b.passable, b.scan)
 
 
 def oracle_belief(env) -> Belief:

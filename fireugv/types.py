@@ -139,6 +139,9 @@ class Belief:
     passable : (H, W) bool, cells that may clear when blocked: from the sensors, where the camera
         has seen a door leaf (``fireugv.perception.doors``; None with door mapping off); from the
         labelled oracle (``fireugv.oracle``), the door leaves that move and the carts.
+    scan : (k, 2) float64 [m], the latest LiDAR scan's returns in the robot's frame (x ahead, y
+        left): what stands round the robot now, where the map's log-odds lag behind a moving cart
+        (None: not given).
     """
 
     occupancy: np.ndarray
@@ -147,3 +150,4 @@ class Belief:
     pose: Pose2
     searched: np.ndarray | None = None
     passable: np.ndarray | None = None
+    scan: np.ndarray | None = None

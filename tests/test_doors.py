@@ -229,3 +229,27 @@ def test_a_fire_behind_a_shut_door_is_planned_through_it_not_round_through_unkno
     old = FrontierBaseline(dataclasses.replace(heuristic_preset("default"), fire_doors=False))
     old.act(None, at)
     assert old.path and min(x for x, _ in old.path) < -1.9, "west, out through the gap"
+
+
+def test_a_room_closed_by_a_leaf_seen_in_part_is_left_through_the_whole_leaf():
+    """The closed room's shut door with only its top 0.2 m seen as leaf: the unseen rest and its
+    inflation close the doorway, and even the plan through the seen cells has no way. The robot then
+    grows the seen cells along the LiDAR's line of the leaf (``leaf_extent``) and plans through the
+    door; with ``leaf_extent: 0`` it has no plan and turns in place. The grown leaf covers the
+    doorway, not the walls beyond ``leaf_extent``."""
+    from fireugv.agent.frontier_baseline import SEALED_STEPS, door_leaves
+
+    b = closed_room()
+    xs, ys = SPEC.cell_centers()
+    X, Y = np.meshgrid(xs, ys)
+    part = b.passable & (Y > 0.3)
+    at = Belief(b.occupancy, b.heat, SPEC, Pose2(-1.0, 0.0, 0.0), b.searched, part)
+    off = FrontierBaseline(dataclasses.replace(heuristic_preset("default"), leaf_extent=0.0))
+    assert off.act(None, at) == Action.TURN_LEFT and not off.path
+    pol = FrontierBaseline(heuristic_preset("default"))
+    pol.act(None, at)
+    assert pol.path and 1.7 < pol.goal[0] < 2.3, "a plan to the door"
+    assert pol.sealed_until == pol.t + SEALED_STEPS
+    grown = door_leaves(at, pol.cfg.occupied_u8, pol.cfg.leaf_extent)
+    assert grown[b.passable].all(), "the whole leaf"
+    assert not grown[(X < 1.9) | (Y < -0.7) | (Y > 1.55)].any(), "not the walls beyond 1 m from the seen part"

@@ -406,3 +406,42 @@ def test_standing_inside_the_inflation_beside_a_jamb_it_still_has_a_path_out():
     old = FrontierBaseline(HeuristicConfig(exit_ring=False))
     old.act(None, at)
     assert not old.path
+
+
+def test_a_scan_return_ahead_that_the_map_holds_free_stops_the_robot():
+    """A cart moving off ahead: the latest scan has its rear face 0.5 m ahead, the map still holds
+    those cells free. ``scan_front`` keeps the robot from driving into it (and turns toward a clear
+    heading); without it the robot drives on. A return off the swept path, or behind, stops
+    nothing; a scan seen from a heading turned away is clear of it."""
+    import dataclasses
+
+    from fireugv.config import heuristic_preset
+
+    free = belief(Pose2(1.0, 2.0, 0.5), fire=(1.0 + 5 * math.cos(0.5), 2.0 + 5 * math.sin(0.5)))
+    cart = np.array([[0.5, y] for y in np.linspace(-0.3, 0.3, 7)])  # robot frame: ahead, across
+    at = dataclasses.replace(free, scan=cart)
+    pol = FrontierBaseline()
+    assert pol.scan_ahead(at) and pol.act(None, at) != Action.FORWARD
+    assert not pol.scan_ahead(at, yaw=0.5 + math.pi / 2), "turned a quarter: clear"
+    assert FrontierBaseline(heuristic_preset("fallback")).act(None, at) == Action.FORWARD
+    aside = dataclasses.replace(free, scan=np.array([[0.5, 0.6], [-0.5, 0.0], [1.5, 0.0]]))
+    assert FrontierBaseline().act(None, aside) == Action.FORWARD, "beside, behind, beyond the check"
+
+
+def test_the_env_belief_carries_the_latest_scan_in_the_robot_frame(tmp_path):
+    import yaml
+    from conftest import corridor
+
+    from fireugv.env import FireUGVEnv
+
+    path = tmp_path / "corridor.yaml"
+    path.write_text(yaml.safe_dump(corridor()))
+    env = FireUGVEnv(maps=str(path))
+    env.reset(seed=0)
+    env.step(int(Action.IDLE))
+    b = env.belief()
+    assert b.scan is not None and np.array_equal(b.scan, env.last_scan.points())
+    r = np.hypot(b.scan[:, 0], b.scan[:, 1])
+    assert len(r) > 100 and r.max() < 10.0, "the corridor's walls round the robot"
+    env.close()
+

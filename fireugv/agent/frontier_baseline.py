@@ -28,15 +28,22 @@ every hold is dropped and it waits there again. Toward a fire in the heat belief
 the door leaves every time (``fire_doors``): the LiDAR map's way round through unknown cells meets
 walls the fire's room was closed by.
 
+Where even the plan through the door leaves finds no way out of the robot's part of the map (a
+shut leaf seen only in part: its unseen rest and inflation close the doorway), the door cells grow
+along the LiDAR's occupied line of the leaf (``leaf_extent``, ``door_leaves``) for
+``SEALED_STEPS``, instead of the robot turning in place.
+
 Steering (``clear_heading``): with the front blocked it turns toward the clear heading nearest
 the target's bearing (a robot in a doorway does not spin round to the way it came), and it drives
 on past a jamb before it turns toward a target that one turn would put the jamb in front of.
 Standing inside the inflation, the raw-free cells within it round the robot are free for the plan
-(``exit_ring``), so there is a path out.
+(``exit_ring``), so there is a path out. The front check stops at the latest scan's returns too
+(``scan_front``, ``Belief.scan``): the map's log-odds hold a moving cart's rear face free.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from typing import NamedTuple
@@ -67,6 +74,8 @@ FIRE_BASE = 0.45
 0.2-0.4 m), not a wall between it and the robot (``fire_sight``)"""
 NEAR_SURFACE_RADIUS = 0.5
 """[m] hot cells this close to the hottest one are the same fire (``spray_distance: surface``)"""
+ROBOT_FRONT = 0.26
+"""[m] the robot's front edge ahead of its centre, where the swept path starts"""
 TURN_STEP = 0.3
 """[rad] one TURN action: the robot's 1.2 rad/s over a 0.25 s control step"""
 CLEAR_AHEAD_BEARING = math.radians(60)
@@ -75,6 +84,9 @@ toward it would put a wall in its swept path (forward still gains on it)"""
 ESCAPE_SCAN = math.ceil(math.pi / TURN_STEP)
 """[turns] ``clear_heading``: the headings scanned each side for a clear swept path (each side's
 half turn)"""
+SEALED_STEPS = 60
+"""[steps] ``leaf_extent``: how long the grown door leaves stand in for the camera's once no plan
+found a way (then a plan on the camera's leaves is tried again)"""
 DOOR_MODES = ("off", "fallback", "always")
 """``HeuristicConfig.doors``: how the frontier search uses the door leaves the camera saw"""
 CHOICES = {"doors": DOOR_MODES, "fire_choice": ("nearest", "hottest"), "spray_distance": ("surface", "hottest")}
@@ -139,6 +151,7 @@ class FrontierBaseline:
         self.spins = 0  # escape turns since the robot last drove three steps in a row
         self.forward_run = 0
         self._doors = None  # this plan's door cells on the planning grid
+        self.sealed_until = 0  # the step until which the door leaves are grown (``leaf_extent``)
 
     def act(self, obs, belief: Belief) -> int:
         a = self._act(obs, belief)
@@ -148,6 +161,8 @@ class FrontierBaseline:
 
     def _act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
+        if self.t < self.sealed_until and belief.passable is not None and belief.passable.any():
+            belief = dataclasses.replace(belief, passable=door_leaves(belief, c.occupied_u8, c.leaf_extent))
         fire = self._hottest(belief)
         if fire is not None:
             near = self._near_surface(belief, fire) if c.spray_distance == "surface" else fire
@@ -343,6 +358,10 @@ class FrontierBaseline:
             self._plan_on(b, None, doors=True)
         if not self.path and self._release_held(b):  # no other way: wait at the held doors again
             self._plan(b, fire)
+        if not self.path and doors and self.cfg.leaf_extent > 0 and self.sealed_until < self.t:
+            # no way out at all: the leaves seen in part are doors along their whole width a while
+            self.sealed_until = self.t + SEALED_STEPS
+            self._plan(dataclasses.replace(b, passable=door_leaves(b, self.cfg.occupied_u8, self.cfg.leaf_extent)), fire)
 
     def _release_held(self, b: Belief) -> bool:
         """Drop every door hold (``door_retry``); True if one was held. A held door is worth
@@ -687,22 +706,57 @@ class FrontierBaseline:
         for bx, by, _ in self.bumps:
             dx, dy = bx - p.x, by - p.y
             fwd, lat = c * dx + s * dy, -s * dx + c * dy
-            if 0.0 < fwd < 0.26 + self._front_ahead and abs(lat) < self.FRONT_HALF_WIDTH:
+            if 0.0 < fwd < ROBOT_FRONT + self._front_ahead and abs(lat) < self.FRONT_HALF_WIDTH:
                 return True
         return False
 
     def _front_blocked(self, b: Belief, yaw: float | None = None) -> bool:
-        """True if an occupied cell (or a felt obstacle) lies in the robot's swept path ahead
-        (facing ``yaw``: the robot's heading when None)."""
-        return bool(len(self._occupied_ahead(b, yaw))) or self.bumps_ahead(b, yaw)
+        """True if an occupied cell, a felt obstacle or (``scan_front``) a return of the latest scan
+        lies in the robot's swept path ahead (facing ``yaw``: the robot's heading when None)."""
+        return bool(len(self._occupied_ahead(b, yaw))) or self.bumps_ahead(b, yaw) or self.scan_ahead(b, yaw)
+
+    def scan_ahead(self, b: Belief, yaw: float | None = None) -> bool:
+        """A return of the latest scan (``Belief.scan``, robot frame) lies in the swept path ahead
+        when facing ``yaw`` (False without ``scan_front`` or a scan)."""
+        if not self.cfg.scan_front or b.scan is None or not len(b.scan):
+            return False
+        turn = 0.0 if yaw is None else yaw - b.pose.yaw
+        c, s = math.cos(turn), math.sin(turn)
+        fwd = c * b.scan[:, 0] + s * b.scan[:, 1]  # the returns in the turned robot's frame
+        lat = -s * b.scan[:, 0] + c * b.scan[:, 1]
+        ahead = (fwd > ROBOT_FRONT) & (fwd < ROBOT_FRONT + self._front_ahead) & (np.abs(lat) < self.FRONT_HALF_WIDTH)
+        return bool(ahead.any())
+
+
+def door_leaves(b: Belief, occupied_u8: int, extent: float) -> np.ndarray:
+    """(H, W) bool over ``b.spec``: the camera's door cells (``b.passable``, some) and the occupied
+    cells of the belief within ``extent`` [m] of them along occupied cells (an 8-connected
+    geodesic dilation, one cell per step, in the door cells' bounding box grown by ``extent``): a
+    shut leaf the camera saw in part, along its whole width in the LiDAR's line."""
+    n = int(round(extent / b.spec.resolution))
+    rows, cols = np.nonzero(b.passable)
+    h, w = b.passable.shape
+    r0, r1 = max(rows.min() - n, 0), min(rows.max() + n + 1, h)
+    c0, c1 = max(cols.min() - n, 0), min(cols.max() + n + 1, w)
+    seen = b.passable[r0:r1, c0:c1]
+    occupied = ((b.occupancy[r0:r1, c0:c1] >= occupied_u8) | seen).astype(np.uint8)
+    grown, kernel = seen.astype(np.uint8), np.ones((3, 3), np.uint8)
+    for _ in range(n):
+        nxt = cv2.dilate(grown, kernel) & occupied
+        if np.array_equal(nxt, grown):
+            break
+        grown = nxt
+    out = b.passable.copy()
+    out[r0:r1, c0:c1] |= grown.astype(bool)
+    return out
 
 
 @functools.lru_cache(maxsize=8)
 def _swept_path(ahead: float, half_width: float, step: float) -> tuple[np.ndarray, np.ndarray]:
     """(xs, ys) [m] sample points of the swept path in the robot's frame: from its front edge
-    (0.26 m) ``ahead`` metres on, ``half_width`` each side, ``step`` apart (read-only: shared by
+    (``ROBOT_FRONT``) ``ahead`` metres on, ``half_width`` each side, ``step`` apart (read-only: shared by
     every heading ``_front_cells`` checks)."""
-    xs, ys = np.meshgrid(np.arange(0.26, 0.26 + ahead, step),
+    xs, ys = np.meshgrid(np.arange(ROBOT_FRONT, ROBOT_FRONT + ahead, step),
                          np.arange(-half_width, half_width + 1e-9, step))  # fmt: skip
     xs.flags.writeable = ys.flags.writeable = False
     return xs, ys
