@@ -162,7 +162,7 @@ class FrontierBaseline:
     def _act(self, obs, belief: Belief) -> int:
         c, pose = self.cfg, belief.pose
         if self.t < self.sealed_until and belief.passable is not None and belief.passable.any():
-            belief = dataclasses.replace(belief, passable=door_leaves(belief, c.occupied_u8, c.leaf_extent))
+            belief = self._with_leaves_grown(belief)
         fire = self._hottest(belief)
         if fire is not None:
             near = self._near_surface(belief, fire) if c.spray_distance == "surface" else fire
@@ -361,7 +361,11 @@ class FrontierBaseline:
         if not self.path and doors and self.cfg.leaf_extent > 0 and self.sealed_until < self.t:
             # no way out at all: the leaves seen in part are doors along their whole width a while
             self.sealed_until = self.t + SEALED_STEPS
-            self._plan(dataclasses.replace(b, passable=door_leaves(b, self.cfg.occupied_u8, self.cfg.leaf_extent)), fire)
+            self._plan(self._with_leaves_grown(b), fire)
+
+    def _with_leaves_grown(self, b: Belief) -> Belief:
+        """``b`` with its door cells grown along the leaves' LiDAR line (``door_leaves``)."""
+        return dataclasses.replace(b, passable=door_leaves(b, self.cfg.occupied_u8, self.cfg.leaf_extent))
 
     def _release_held(self, b: Belief) -> bool:
         """Drop every door hold (``door_retry``); True if one was held. A held door is worth
