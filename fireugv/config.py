@@ -824,6 +824,10 @@ class HeuristicConfig:
     inflation closing the doorway): for ``SEALED_STEPS`` the door cells grow this far along the
     LiDAR's occupied cells they touch (``door_leaves``), so a leaf counts as a door along its
     whole width (1.0 m: the widest generated door is 1.05 m). 0: turn in place instead"""
+    frontier_seen: bool = True
+    """frontier A*: a frontier borders cells no LiDAR beam has reached (``Belief.seen``), not every
+    cell the map holds unknown: a cart's wake passes through the unknown band as its log-odds go
+    from occupied to free, and the robot followed a cart down its lane chasing it"""
     scan_front: bool = True
     """frontier A*: the front check also stops at the latest LiDAR scan's returns in the swept
     path (``Belief.scan``), not only at the map's occupied cells: a cart moving off ahead leaves its
@@ -971,9 +975,9 @@ HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     "paper": {"doors": "off", "fire_choice": "hottest", "spray_distance": "hottest",
               "spray_cone": math.radians(30), "fire_sight": False, "clear_heading": False, "exit_ring": False,
-              "scan_front": False},
+              "scan_front": False, "frontier_seen": False},
     "fallback": {"clear_heading": False, "fire_doors": False, "exit_ring": False, "leaf_extent": 0.0,
-                 "scan_front": False},
+                 "scan_front": False, "frontier_seen": False},
     "viewpoint": {"search": "viewpoint", "spray_patience": 40},
     "oracle": {"search": "viewpoint", "spray_patience": 40},
 }

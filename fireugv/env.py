@@ -162,7 +162,8 @@ class FireUGVEnv(gym.Env):
         """The robot's belief grids and pose estimate (for the A* baseline; views, not copies)."""
         doors = None if self.doors is None else self.doors.mask()
         return Belief(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
-                      self.pose_estimate, self.heat.searched, doors, self._scan_points)  # fmt: skip
+                      self.pose_estimate, self.heat.searched, doors, self._scan_points,
+                      self.occupancy.seen)  # fmt: skip
 
     def render(self):
         if self.render_mode == "rgb_array":

@@ -15,6 +15,8 @@ agent imports them, and every result that uses one is labelled with its belief s
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .geometry import Pose2
@@ -64,7 +66,7 @@ def fires_belief(env) -> Belief:
     paint_fires(
         heat, b.spec, world_to_map(env).transform(f.position[f.burning]), f.radius[f.burning]
     )
-    return Belief(b.occupancy, heat, b.spec, b.pose, b.searched, b.passable, b.scan)
+    return dataclasses.replace(b, heat=heat)
 
 
 def oracle_belief(env) -> Belief:

@@ -142,6 +142,9 @@ class Belief:
     scan : (k, 2) float64 [m], the latest LiDAR scan's returns in the robot's frame (x ahead, y
         left): what stands round the robot now, where the map's log-odds lag behind a moving cart
         (None: not given).
+    seen : (H, W) bool, cells a LiDAR beam has passed or ended in: a cell the map holds unknown
+        but has seen is a moving thing's wake (log-odds on their way between occupied and free),
+        not unexplored space (None: not given).
     """
 
     occupancy: np.ndarray
@@ -151,3 +154,4 @@ class Belief:
     searched: np.ndarray | None = None
     passable: np.ndarray | None = None
     scan: np.ndarray | None = None
+    seen: np.ndarray | None = None

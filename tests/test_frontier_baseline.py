@@ -445,3 +445,43 @@ def test_the_env_belief_carries_the_latest_scan_in_the_robot_frame(tmp_path):
     assert len(r) > 100 and r.max() < 10.0, "the corridor's walls round the robot"
     env.close()
 
+
+
+def test_a_moving_things_wake_in_the_unknown_band_is_no_frontier():
+    """A corridor with unknown space at both ends: 1 m ahead a cart's wake (cells the LiDAR has
+    seen whose log-odds pass through the unknown band), 2.5 m behind space no beam has reached.
+    With ``Belief.seen`` the goal is the space never seen; without it (or ``frontier_seen`` off)
+    the nearer wake is."""
+    occ = np.full(SPEC.shape, 255, np.uint8)
+    xs, ys = SPEC.cell_centers()
+    corridor = (np.abs(ys)[:, None] < 0.6) & (np.abs(xs)[None, :] < 6.0)
+    occ[corridor] = 0
+    wake = corridor & (xs[None, :] > 1.0) & (xs[None, :] < 1.5)
+    occ[wake] = 128
+    never = corridor & (xs[None, :] < -2.5)
+    occ[never] = 128
+    seen = ~never
+    pose = Pose2(0.0, 0.0, 0.0)
+    heat = np.zeros(SPEC.shape, np.uint8)
+    pol = FrontierBaseline()
+    pol.act(None, Belief(occ, heat, SPEC, pose, seen=seen))
+    assert pol.goal is not None and pol.goal[0] < -2.0, "to the space never seen"
+    for other, b in ((FrontierBaseline(), Belief(occ, heat, SPEC, pose)),
+                     (FrontierBaseline(HeuristicConfig(frontier_seen=False)), Belief(occ, heat, SPEC, pose, seen=seen))):  # fmt: skip
+        other.act(None, b)
+        assert other.goal is not None and 0.5 < other.goal[0] < 1.6, "the wake is the nearer frontier"
+
+
+def test_the_env_belief_carries_the_lidar_seen_mask(tmp_path):
+    import gymnasium as gym
+
+    import fireugv  # noqa: F401
+
+    env = gym.make("FireUGV-v0", maps="maps/val")
+    env.reset(seed=0)
+    env.step(int(Action.IDLE))
+    b = env.unwrapped.belief()
+    seen = env.unwrapped.occupancy.seen
+    assert b.seen is seen and seen.any() and not seen.all()
+    assert (b.occupancy[~seen] == 128).all(), "never seen is unknown"
+    env.close()

@@ -54,7 +54,7 @@ import numpy as np
 from ..config import HeuristicConfig, heuristic_preset
 from ..errors import ConfigError
 from ..geometry import wrap_angle
-from ..grid import GridSpec, block_any, block_occupancy
+from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
 from .viewpoints import clear_lines
@@ -403,9 +403,10 @@ class FrontierBaseline:
             target = (gr, gc)
         else:
             known_free = ~blocked & ~unknown & ~door
-            near_unknown = cv2.dilate(unknown.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(
-                bool
-            )
+            unexplored = unknown
+            if self.cfg.frontier_seen and b.seen is not None:  # not a moving thing's wake
+                unexplored = unknown & block_all(~b.seen, self._block(b))
+            near_unknown = cv2.dilate(unexplored.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
             frontier = known_free & near_unknown
             frontier[max(sr - 2, 0) : sr + 3, max(sc - 2, 0) : sc + 3] = (
                 False  # not where it stands
