@@ -985,9 +985,10 @@ HEURISTIC_PRESETS: dict[str, dict[str, Any]] = {
 detection, frontier exploration, threshold detection and spray, steering by the clear headings,
 the plan to a known fire through the door leaves, a path out of the inflation round the robot, a
 leaf seen in part grown to the doorway when no plan finds a way, the front check on the latest
-scan); ``fallback`` the same without those five (doors only where the LiDAR map has no way, the
-fire's plan too; a blocked front turns toward the target's side; one planning cell round the robot
-freed; the leaves as seen; the front check on the map only), kept for comparison; ``viewpoint``
+scan, frontiers at space no beam has reached); ``fallback`` the same without those six (doors only
+where the LiDAR map has no way, the fire's plan too; a blocked front turns toward the target's
+side; one planning cell round the robot freed; the leaves as seen; the front check on the map
+only; a frontier at every cell the map holds unknown), kept for comparison; ``viewpoint``
 the camera-viewpoint
 searcher; ``oracle`` the viewpoint searcher's settings on the ground-truth belief
 (``fireugv.oracle``), whose planner goes through door leaves and carts it knows will clear

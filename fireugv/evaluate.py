@@ -16,7 +16,7 @@ Policies: a DQN checkpoint (``.pt``), ``random``, a ``HeuristicConfig`` YAML, an
 presets (``HEURISTICS``): ``astar`` (the paper's baseline: frontier exploration), ``astar_fallback``
 (``astar`` with doors planned through only where the LiDAR map has no way, the fire's plan too,
 without the clear-heading steering, the path out of the inflation, the grown door leaves and the
-front check on the latest scan), ``astar_viewpoint``
+front check on the latest scan and the frontiers at space no beam has reached), ``astar_viewpoint``
 (the camera-viewpoint searcher), and labelled ground-truth variants for measuring the task's
 parts: ``astar_fires`` (``astar`` with the true fires painted into its heat belief) and ``oracle``
 (the true building, fires and pose: the task's ceiling; ``fireugv.oracle``).

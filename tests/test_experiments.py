@@ -527,3 +527,14 @@ def test_demo_cost_times_both_kinds_of_training_step(monkeypatch, capsys):
                   r"demonstrations' share of the env time ([\d.]+)", out)  # fmt: skip
     assert m, out
     assert int(m[1]) + int(m[3]) == 40 and 0.0 <= float(m[5]) <= 1.0
+
+
+def test_frontier_wake_tells_a_carts_wake_from_space_never_seen(monkeypatch):
+    """maps/train storage_b seed 9: a cart runs along the south wall. With ``frontier_seen`` off the
+    searcher's goals include its wake; with it on, none do."""
+    kinds = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "frontier_wake.py"))["goal_kinds"]
+    monkeypatch.chdir(ROOT)
+    off = kinds("maps/train", "storage_b", 9, False, steps=260)
+    on = kinds("maps/train", "storage_b", 9, True, steps=260)
+    assert off["wake"] > off["never_seen"] > 0, off
+    assert on["wake"] == 0 and on["never_seen"] > 0, on

@@ -39,6 +39,10 @@ on past a jamb before it turns toward a target that one turn would put the jamb 
 Standing inside the inflation, the raw-free cells within it round the robot are free for the plan
 (``exit_ring``), so there is a path out. The front check stops at the latest scan's returns too
 (``scan_front``, ``Belief.scan``): the map's log-odds hold a moving cart's rear face free.
+
+A frontier borders space no LiDAR beam has reached (``frontier_seen``, ``Belief.seen``): the cells
+a cart leaves behind pass through the map's unknown band on their way from occupied to free, and
+as frontiers they drew the robot along behind the cart.
 """
 
 from __future__ import annotations
