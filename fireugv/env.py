@@ -162,7 +162,7 @@ class FireUGVEnv(gym.Env):
         """The robot's belief grids and pose estimate (for the A* baseline; views, not copies)."""
         doors = None if self.doors is None else self.doors.mask()
         return Belief(self.occupancy.as_uint8(), self.heat.as_uint8(), self.occupancy.spec,
-                      self.pose_estimate, self.heat.searched, doors, self._scan_points,
+                      self.pose_estimate, self.heat.searched, doors, self.last_scan.points(),
                       self.occupancy.seen)  # fmt: skip
 
     def render(self):
@@ -184,7 +184,6 @@ class FireUGVEnv(gym.Env):
         w, truth = self.world, self.truth
         scan, odom = self.lidar.read(w), self.wheel.read(w)
         self.last_scan = scan
-        self._scan_points = scan.points()
         revision = self.pose_est.revision
         self.pose_estimate = self.pose_est.update(scan, odom, truth.robot_pose)
         draw_scan(self.occupancy, self.pose_est, scan, self.pose_estimate, revision)
