@@ -538,3 +538,19 @@ def test_frontier_wake_tells_a_carts_wake_from_space_never_seen(monkeypatch):
     on = kinds("maps/train", "storage_b", 9, True, steps=260)
     assert off["wake"] > off["never_seen"] > 0, off
     assert on["wake"] == 0 and on["never_seen"] > 0, on
+
+
+def test_time_budget_finds_the_detour_round_a_door_that_shut_in_front(monkeypatch):
+    """maps/train l_corridor_b seed 35: the first room's door shuts as the robot reaches it (step
+    168), the plan to the same goal grows from 3 m to 35 m round the outside, and the robot drives
+    off. In its first 240 steps the budget counts that detour and its steps, and the kinds add up
+    to the steps run."""
+    mod = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "time_budget.py"))
+    monkeypatch.chdir(ROOT)
+    out = mod["episode"](("maps/train", 5, 30, {}, 240))
+    assert out["map"] == "l_corridor_b" and out["seed"] == 35
+    assert out["detours"] >= 1 and out["detour"] > 20, out
+    assert sum(out[k] for k in mod["KINDS"]) == 240
+    rows = [out, {**out, "map": "x", "put_out": True}]
+    md = mod["table"](rows)
+    assert "| l_corridor_b | 1 | not |" in md and "| all | 1 | put out |" in md
