@@ -15,6 +15,11 @@ def wrap_angle(a):
     return (float(a) + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def along_path(x: float, y: float, pts: np.ndarray) -> np.ndarray:
+    """(n,) [m] the distance from (x, y) along the polyline to each of its points ``pts`` (n, 2)."""
+    return np.cumsum(np.hypot(*np.diff(np.vstack([[x, y], pts]), axis=0).T))
+
+
 @dataclass(frozen=True)
 class Pose2:
     """A planar pose: position [m] and heading [rad] of a frame expressed in a parent frame."""

@@ -542,7 +542,7 @@ def test_frontier_wake_tells_a_carts_wake_from_space_never_seen(monkeypatch):
 
 def test_time_budget_finds_the_detour_round_a_door_that_shut_in_front(monkeypatch):
     """maps/train l_corridor_b seed 35: the first room's door shuts as the robot reaches it (step
-    168), the plan to the same goal grows from 3 m to 35 m round the outside, and the robot drives
+    168), the plan to the same goal grows from 3-5 m to 35 m round the outside, and the robot drives
     off. In its first 240 steps the budget counts that detour and its steps, and the kinds add up
     to the steps run."""
     mod = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "time_budget.py"))

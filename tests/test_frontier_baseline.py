@@ -446,7 +446,6 @@ def test_the_env_belief_carries_the_latest_scan_in_the_robot_frame(tmp_path):
     env.close()
 
 
-
 def test_a_moving_things_wake_in_the_unknown_band_is_no_frontier():
     """A corridor with unknown space at both ends: 1 m ahead a cart's wake (cells the LiDAR has
     seen whose log-odds pass through the unknown band), 2.5 m behind space no beam has reached.
@@ -472,7 +471,7 @@ def test_a_moving_things_wake_in_the_unknown_band_is_no_frontier():
         assert other.goal is not None and 0.5 < other.goal[0] < 1.6, "the wake is the nearer frontier"
 
 
-def test_the_env_belief_carries_the_lidar_seen_mask(tmp_path):
+def test_the_env_belief_carries_the_lidar_seen_mask():
     import gymnasium as gym
 
     import fireugv  # noqa: F401

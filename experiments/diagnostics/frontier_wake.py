@@ -37,7 +37,7 @@ def goal_kinds(maps: str, name: str, seed: int, frontier_seen: bool, steps: int 
         if pol.goal is not None and pol.goal != last and not pol.goal_is_fire:
             last = pol.goal
             g = pol._grids(b, False)
-            seen = ~block_all(~u.occupancy.seen, pol._block(b))  # any cell of the block seen
+            seen = ~block_all(~b.seen, pol._block(b))  # any cell of the block seen
             (r, c), inside = g.spec.world_to_cell(np.array(pol.goal))
             if inside:
                 win = (slice(max(r - 1, 0), r + 2), slice(max(c - 1, 0), c + 2))

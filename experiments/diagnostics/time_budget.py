@@ -35,12 +35,6 @@ GROW, LONGER, SAME_GOAL = 2.0, 5.0, 0.5  # detour: x times the path before, and 
 MIN_STEPS = 3  # a detour lasts at least this many steps
 
 
-def path_length(pose, path) -> float:
-    """[m] along ``path`` (world points) from ``pose``."""
-    pts = np.vstack([[pose.x, pose.y], np.asarray(path, float).reshape(-1, 2)])
-    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
-
-
 def episode(job: tuple) -> dict:
     """One episode's (its first ``steps`` steps') counts per kind, detours and returns, and whether
     every fire was put out."""
@@ -49,6 +43,7 @@ def episode(job: tuple) -> dict:
 
     import fireugv  # noqa: F401
     from fireugv.agent.heuristic import make_heuristic, preset
+    from fireugv.geometry import along_path
     from fireugv.types import Action
 
     env = gym.make("FireUGV-v0", maps=maps)
@@ -65,7 +60,7 @@ def episode(job: tuple) -> dict:
         b = u.belief()
         a = pol.act(obs, b)
         g = None if pol.goal_is_fire or pol.goal is None else pol.goal
-        now = path_length(b.pose, pol.path) if pol.path else math.inf
+        now = float(along_path(b.pose.x, b.pose.y, np.array(pol.path))[-1]) if pol.path else math.inf
         same = g is not None and goal is not None and math.dist(g, goal) < SAME_GOAL
         if ref is not None and (not same or now <= GROW * ref):
             if t - since >= MIN_STEPS:  # a replan's blip is no detour

@@ -57,7 +57,7 @@ import numpy as np
 
 from ..config import HeuristicConfig, heuristic_preset
 from ..errors import ConfigError
-from ..geometry import wrap_angle
+from ..geometry import along_path, wrap_angle
 from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import astar
@@ -587,7 +587,7 @@ class FrontierBaseline:
         if self._doors is None or not self._doors.any() or not self.path:
             return None
         pts = np.array(self.path)
-        along = np.cumsum(np.hypot(*np.diff(np.vstack([[b.pose.x, b.pose.y], pts]), axis=0).T))
+        along = along_path(b.pose.x, b.pose.y, pts)
         pts = pts[along <= DOOR_STANDOFF]
         if not len(pts):
             return None
@@ -678,7 +678,7 @@ class FrontierBaseline:
             return None
         blocked, spec = self._sight_grid
         pts = np.array(self.path)
-        along = np.cumsum(np.hypot(*np.diff(np.vstack([[pose.x, pose.y], pts]), axis=0).T))
+        along = along_path(pose.x, pose.y, pts)
         pts = pts[along <= max(self.cfg.sight, along[0])]
         n = max(2, int(math.ceil(self.cfg.sight / (spec.resolution / 2))))
         u = np.linspace(0.0, 1.0, n)[None, :, None]

@@ -37,7 +37,7 @@ import cv2
 import numpy as np
 
 from ..config import HeuristicConfig, heuristic_preset
-from ..geometry import wrap_angle
+from ..geometry import along_path, wrap_angle
 from ..grid import GridSpec, block_all, block_any, block_occupancy
 from ..types import Action, Belief
 from .astar import distance_field, path_to
@@ -677,7 +677,7 @@ class HeuristicPolicy:
             return None
         pose = b.pose
         pts = np.array(self.path)
-        along = np.cumsum(np.hypot(*np.diff(np.vstack([[pose.x, pose.y], pts]), axis=0).T))
+        along = along_path(pose.x, pose.y, pts)
         pts = pts[along <= max(self.cfg.sight, along[0])]
         n = max(2, int(math.ceil(self.cfg.sight / (g.spec.resolution / 2))))
         u = np.linspace(0.0, 1.0, n)[None, :, None]
