@@ -551,6 +551,20 @@ def test_time_budget_finds_the_detour_round_a_door_that_shut_in_front(monkeypatc
     assert out["map"] == "l_corridor_b" and out["seed"] == 35
     assert out["detours"] >= 1 and out["detour"] > 20, out
     assert sum(out[k] for k in mod["KINDS"]) == 240
+    assert 0.0 < out["searched"] < 1.0 and 0 <= out["stalled"] <= 240, out
+    assert sum(out["stalled_kinds"].values()) == out["stalled"]
     rows = [out, {**out, "map": "x", "put_out": True}]
     md = mod["table"](rows)
     assert "| l_corridor_b | 1 | not |" in md and "| all | 1 | put out |" in md
+    assert f"| {100 * out['searched']:.0f} % | {out['stalled']} |" in md
+    assert f"| not | 1 | {out['stalled']} |" in mod["stall_table"](rows)
+
+
+def test_time_budget_stalled_steps_are_the_stretches_that_search_nothing_new():
+    stalled = runpy.run_path(str(ROOT / "experiments" / "diagnostics" / "time_budget.py"))["stalled_steps"]
+    growing = np.arange(101, dtype=float)  # 1 m^2 a step: never stalled
+    assert not stalled(growing, window=10, least=1.0).any()
+    flat = np.concatenate([np.arange(30.0), np.full(40, 29.0), 29.0 + np.arange(1, 32)])  # 100 steps
+    out = stalled(flat, window=10, least=1.0)
+    assert out.shape == (100,) and out[30:69].all() and not out[:20].any() and not out[80:].any()
+    assert not stalled(flat, window=50, least=1.0).any()  # a 40-step stall is no 50-step one

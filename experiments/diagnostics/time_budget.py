@@ -13,8 +13,12 @@ the path to the same exploration goal (within 0.5 m) grew past twice its length 
 path shrinks back under twice the length it had. A detour that ends with the same goal's path
 short again (the door opened) is a *return*: the robot drove off and came back. Detours shorter
 than 3 steps (a replan's blip) are not counted, their steps are. Prints the mean
-steps per kind for the episodes that put every fire out and for the rest, per map and overall.
-maps/train and maps/val only.
+steps per kind for the episodes that put every fire out and for the rest, per map and overall,
+with the share of the building's floor the camera searched by the end (*searched*: the belief's
+searched known-free floor over the true map's free floor, ground truth used for the denominator
+only) and the *stalled* steps: those in a stretch of ``STALL`` steps that searched under
+``STALL_AREA`` of new floor. A second table sorts the stalled steps by kind. maps/train and
+maps/val only.
 """
 
 from __future__ import annotations
@@ -33,6 +37,7 @@ a new exploration goal or not), away from a blocked front, or with no path; IDLE
 NEW_GOAL = 10  # [steps] a turn this soon after the exploration goal changed turns to the new goal
 GROW, LONGER, SAME_GOAL = 2.0, 5.0, 0.5  # detour: x times the path before, and this many m more; [m]
 MIN_STEPS = 3  # a detour lasts at least this many steps
+STALL, STALL_AREA = 50, 1.0  # [steps], [m^2]: a stretch this long that searched less new floor stalls
 
 
 def episode(job: tuple) -> dict:
@@ -44,6 +49,7 @@ def episode(job: tuple) -> dict:
     import fireugv  # noqa: F401
     from fireugv.agent.heuristic import make_heuristic, preset
     from fireugv.geometry import along_path
+    from fireugv.oracle import oracle_belief
     from fireugv.types import Action
 
     env = gym.make("FireUGV-v0", maps=maps)
@@ -51,6 +57,9 @@ def episode(job: tuple) -> dict:
     names = [s.name for s in u.specs]
     obs, _ = env.reset(seed=seed + i, options={"map": names[i % len(names)]})
     pol = make_heuristic(dataclasses.replace(preset("default"), **fields))
+    truth = oracle_belief(env)
+    floor = float((truth.occupancy < pol.cfg.free_u8).sum()) * truth.spec.resolution**2
+    area, kinds = [], []  # per step: searched known-free floor [m^2] before it, its kind
     counts = collections.Counter()
     goal, length, ref, since, detours, returns, changed = None, math.inf, None, 0, 0, 0, -NEW_GOAL - 1
     terminated = truncated = False
@@ -77,19 +86,41 @@ def episode(job: tuple) -> dict:
         else:
             kind = {Action.SPRAY: "spray", Action.IDLE: "wait"}.get(Action(a), "detour" if ref is not None else "forward")
         counts[kind] += 1
+        kinds.append(kind)
+        area.append(searched_area(b, pol.cfg.free_u8))
         obs, _, terminated, truncated, _ = env.step(a)
     if ref is not None and t - since >= MIN_STEPS:  # still on it at the end
         detours += 1
+    area.append(searched_area(u.belief(), pol.cfg.free_u8))
+    stalled = stalled_steps(np.array(area))
     out = {"map": u.world.spec.name, "seed": seed + i, "put_out": bool(terminated),
-           "detours": detours, "returns": returns, **{k: counts[k] for k in KINDS}}  # fmt: skip
+           "detours": detours, "returns": returns, **{k: counts[k] for k in KINDS},
+           "searched": area[-1] / floor, "stalled": int(stalled.sum()),
+           "stalled_kinds": dict(collections.Counter(k for k, st in zip(kinds, stalled) if st))}  # fmt: skip
     env.close()
+    return out
+
+
+def searched_area(b, free_u8: int) -> float:
+    """[m^2] the belief's known-free floor the camera has searched."""
+    return float((b.searched & (b.occupancy < free_u8)).sum()) * b.spec.resolution**2
+
+
+def stalled_steps(area: np.ndarray, window: int = STALL, least: float = STALL_AREA) -> np.ndarray:
+    """(n,) bool for the n steps of ``area`` (n + 1 values: the searched floor before each step and
+    after the last): the steps inside a stretch of ``window`` steps that searched under ``least``."""
+    n = len(area) - 1
+    out = np.zeros(n, bool)
+    for t in range(n - window + 1):
+        if area[t + window] - area[t] < least:
+            out[t : t + window] = True
     return out
 
 
 def table(rows: list[dict]) -> str:
     """Markdown: mean steps per kind, per map and overall, for episodes put out and the rest."""
-    lines = ["| map | episodes | outcome | " + " | ".join(KINDS) + " | detours | returns |",
-             "|---|---:|---|" + "---:|" * (len(KINDS) + 2)]  # fmt: skip
+    lines = ["| map | episodes | outcome | " + " | ".join(KINDS) + " | detours | returns | searched | stalled |",
+             "|---|---:|---|" + "---:|" * (len(KINDS) + 4)]  # fmt: skip
     maps = sorted({r["map"] for r in rows}) + ["all"]
     for m in maps:
         for ok in (True, False):
@@ -98,7 +129,20 @@ def table(rows: list[dict]) -> str:
                 continue
             cells = [f"{np.mean([r[k] for r in sel]):.0f}" for k in KINDS]
             cells += [str(sum(r["detours"] for r in sel)), str(sum(r["returns"] for r in sel))]
+            cells += [f"{100 * np.mean([r['searched'] for r in sel]):.0f} %", f"{np.mean([r['stalled'] for r in sel]):.0f}"]
             lines.append(f"| {m} | {len(sel)} | {'put out' if ok else 'not'} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def stall_table(rows: list[dict]) -> str:
+    """Markdown: the mean stalled steps per kind, for episodes put out and the rest."""
+    lines = ["| outcome | episodes | stalled | " + " | ".join(KINDS) + " |", "|---|---:|---:|" + "---:|" * len(KINDS)]
+    for ok in (True, False):
+        sel = [r for r in rows if r["put_out"] == ok]
+        if sel:
+            cells = [f"{np.mean([r['stalled_kinds'].get(k, 0) for r in sel]):.0f}" for k in KINDS]
+            stalled = np.mean([r["stalled"] for r in sel])
+            lines.append(f"| {'put out' if ok else 'not'} | {len(sel)} | {stalled:.0f} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -124,6 +168,8 @@ def main() -> None:
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(episode, jobs))
     print(table(rows))
+    print(f"\nStalled steps ({STALL} steps that searched under {STALL_AREA:g} m^2 of new floor) by kind:\n")
+    print(stall_table(rows))
 
 
 if __name__ == "__main__":
